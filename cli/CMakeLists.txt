@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: MIT
+add_executable(frep_cli main.cpp)
+set_target_properties(frep_cli PROPERTIES OUTPUT_NAME frep)
+target_link_libraries(frep_cli PRIVATE frep)
+frep_target_defaults(frep_cli)
+install(TARGETS frep_cli RUNTIME DESTINATION bin)

@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+// SampledSurface: the field of a triangulated surface — the way a parametric surface with no
+// exact implicit form enters the field world. Signed distance for a closed surface (sign from
+// angle-weighted pseudo-normals), unsigned distance for an open one. An AABB tree keeps a query
+// logarithmic in the triangle count.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "frep/field/external.hpp"
+#include "frep/geometry.hpp"
+#include "frep/model/parametric.hpp"
+
+namespace frep::field {
+
+class SampledSurface final : public ExternalField {
+ public:
+  /// `vertices` and counter-clockwise (seen from outside) `triangles`. When `closed`, the mesh
+  /// must be closed and consistently oriented; value() is then a signed distance (< 0 inside).
+  /// Otherwise value() is the unsigned distance. Throws Error(InvalidParameter) on an empty
+  /// mesh or an index out of range.
+  SampledSurface(std::vector<Vec3> vertices, std::vector<std::array<std::uint32_t, 3>> triangles,
+                 bool closed);
+  ~SampledSurface() override;
+
+  /// Distance (mm) from p to the nearest triangle; negative inside when closed(). Never NaN;
+  /// +infinity for a non-finite p.
+  double value(const Vec3& p) const override;
+  /// value(centre) ± half-diagonal (Lipschitz 1), slightly widened for rounding.
+  Interval interval(const Box3& box) const override;
+  /// Unit direction away from the nearest surface point (toward outside when closed()); the
+  /// pseudo-normal of the nearest feature when p lies on the surface.
+  Vec3 gradient(const Vec3& p) const override;
+  /// The box of the vertices.
+  Box3 bounds() const override;
+  /// True when value() is a signed distance.
+  bool closed() const { return closed_; }
+
+ private:
+  struct Tree;
+  std::unique_ptr<Tree> tree_;
+  bool closed_;
+};
+
+/// Tessellates a parametric surface on a uniform (u, v) grid of `samples` steps per direction,
+/// welding periodic seams and collapsing poles, with triangles counter-clockwise seen along
+/// the surface normal ∂r/∂u × ∂r/∂v. Degenerate triangles at poles are dropped. A pole vertex
+/// is the average of its side's samples. When surface.domain.closed() the result is a closed
+/// 2-manifold. Replaces the contents of `vertices` and `triangles`. Throws
+/// Error(InvalidParameter) for samples < 3 or an empty domain, Error(Evaluation) where a
+/// formula is not finite.
+void tessellate_uniform(const model::ParametricSurface& surface, int samples,
+                        std::vector<Vec3>& vertices,
+                        std::vector<std::array<std::uint32_t, 3>>& triangles);
+
+/// Flips every triangle of a closed mesh when its signed volume is negative, so the triangles
+/// become counter-clockwise seen from outside (tessellate_uniform follows ∂r/∂u × ∂r/∂v, which
+/// points inward for some parametrisations, e.g. the paper's sphere). Leaves a mesh of positive
+/// (or zero) volume unchanged. `vertices` is not modified; it is taken by reference only to
+/// match tessellate_uniform's outputs.
+void orient_outward(std::vector<Vec3>& vertices,
+                    std::vector<std::array<std::uint32_t, 3>>& triangles);
+
+}  // namespace frep::field

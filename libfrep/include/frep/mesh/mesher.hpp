@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+// Polygonization of a shape's field into a closed, consistently oriented triangle mesh.
+#pragma once
+
+#include <atomic>
+#include <functional>
+
+#include "frep/geometry.hpp"
+#include "frep/mesh/tri_mesh.hpp"
+#include "frep/model/shape.hpp"
+
+namespace frep::mesh {
+
+/// Options of mesh_shape(). Every field has a default.
+struct MeshOptions {
+  /// Target cell size / feature size in mm; <= 0 picks 1/100 of the region's largest side.
+  double resolution = 0;
+  /// Region to mesh; empty (the default) uses the shape's own bounds, slightly enlarged.
+  Box3 region = Box3::empty();
+  /// Worker threads; 0 uses every hardware thread.
+  int threads = 0;
+  /// Largest memory estimate accepted before refusing, in bytes.
+  std::size_t memory_limit = std::size_t(8) << 30;
+  /// Called from the calling thread with the fraction done in [0, 1].
+  std::function<void(double)> progress;
+  /// Set to true from anywhere to stop; mesh_shape() then throws Error(Cancelled).
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+/// Meshes the surface F = 0 of `shape` inside the region. Throws frep::Error on: an unbounded
+/// shape without a region, a non-positive region, a resolution needing more than memory_limit
+/// (the message gives the estimate), a NaN field, no surface in the region, or cancellation.
+TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options = {});
+
+}  // namespace frep::mesh

@@ -1,0 +1,572 @@
+// SPDX-License-Identifier: MIT
+// Lowering of a model DAG to a tape: each node kind becomes arithmetic on the registers of the
+// point's (possibly transformed) coordinates. Constants are folded and identical instructions
+// merged, so shared subshapes and repeated subexpressions cost one evaluation.
+#include <cmath>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <tuple>
+#include <unordered_map>
+
+#include "frep/error.hpp"
+#include "frep/field/bounds.hpp"
+#include "frep/field/interval_eval.hpp"
+#include "frep/field/sampled_surface.hpp"
+#include "frep/field/tape.hpp"
+#include "frep/model/parametric.hpp"
+#include "frep/model/patterns.hpp"
+#include "frep/model/transforms.hpp"
+#include "scalar_ops.hpp"
+
+namespace frep::field {
+namespace {
+
+using model::NodeKind;
+using model::Shape;
+using Reg = std::uint32_t;
+constexpr double kPi = std::numbers::pi;
+
+struct Coords {
+  Reg x, y, z;
+  auto key() const { return std::tuple(x, y, z); }
+};
+
+class Lowering {
+ public:
+  explicit Lowering(const CompileOptions& options) : options_(options) {}
+
+  Tape finish(Reg out) {
+    tape_.output = out;
+    return std::move(tape_);
+  }
+
+  Coords inputs() { return {emit(Op::X), emit(Op::Y), emit(Op::Z)}; }
+
+  Reg shape(const Shape& s, const Coords& p) {
+    const auto key = std::tuple(s.id(), p.x, p.y, p.z);
+    if (auto it = shape_memo_.find(key); it != shape_memo_.end()) return it->second;
+    const Reg r = lower(s, p);
+    shape_memo_.emplace(key, r);
+    return r;
+  }
+
+  // Formula variables: x, y, z (or u, v mapped onto the x and y inputs).
+  Reg formula(const model::Expr& e, const Coords& p, bool uv) {
+    const auto key = std::tuple(e.id(), p.x, p.y, p.z);
+    if (auto it = expr_memo_.find(key); it != expr_memo_.end()) return it->second;
+    Reg r = 0;
+    switch (e.op()) {
+      case model::ExprOp::Const:
+      case model::ExprOp::Param: r = c(e.value()); break;
+      case model::ExprOp::Var:
+        switch (e.variable()) {
+          case model::Var::X: r = uv ? c(0) : p.x; break;
+          case model::Var::Y: r = uv ? c(0) : p.y; break;
+          case model::Var::Z: r = uv ? c(0) : p.z; break;
+          case model::Var::U: r = uv ? p.x : c(0); break;
+          case model::Var::V: r = uv ? p.y : c(0); break;
+        }
+        break;
+      default: {
+        const Op op = expr_op(e.op());
+        const Reg a = formula(e.arg(0), p, uv);
+        r = e.arity() == 1 ? emit(op, a) : emit(op, a, formula(e.arg(1), p, uv));
+      }
+    }
+    expr_memo_.emplace(key, r);
+    return r;
+  }
+
+ private:
+  // --- emission -------------------------------------------------------------------------
+  Reg emit(Op op, Reg a = 0, Reg b = 0, Reg cc = 0, double imm = 0) {
+    const int n = operand_count(op);
+    if (n >= 1 && n <= 2) {
+      const bool ca = is_const(a), cb = n < 2 || is_const(b);
+      if (ca && cb) return c(detail::apply(op, value(a), n == 2 ? value(b) : 0));
+      if (auto s = simplify(op, a, b)) return *s;
+    }
+    if ((op == Op::Add || op == Op::Mul || op == Op::Min || op == Op::Max) && a > b) std::swap(a, b);
+    const auto key = std::tuple(op, a, b, cc, imm);
+    if (auto it = cse_.find(key); it != cse_.end()) return it->second;
+    const Reg r = Reg(tape_.code.size());
+    tape_.code.push_back({op, a, b, cc, imm});
+    cse_.emplace(key, r);
+    return r;
+  }
+
+  Reg c(double v) {
+    if (v == 0) v = 0;  // one register for +0 and -0
+    return emit(Op::Const, 0, 0, 0, v);
+  }
+  bool is_const(Reg r) const { return tape_.code[r].op == Op::Const; }
+  double value(Reg r) const { return tape_.code[r].imm; }
+  bool is(Reg r, double v) const { return is_const(r) && value(r) == v; }
+
+  // Identities that keep a tape small where builders multiply by 1 or add 0.
+  std::optional<Reg> simplify(Op op, Reg a, Reg b) {
+    switch (op) {
+      case Op::Add:
+        if (is(a, 0)) return b;
+        if (is(b, 0)) return a;
+        break;
+      case Op::Sub:
+        if (is(b, 0)) return a;
+        if (is(a, 0)) return emit(Op::Neg, b);
+        break;
+      case Op::Mul:
+        if (is(a, 1)) return b;
+        if (is(b, 1)) return a;
+        if (is(a, 0) || is(b, 0)) return c(0);  // coordinates are finite, so 0 * x = 0
+        if (is(a, -1)) return emit(Op::Neg, b);
+        if (is(b, -1)) return emit(Op::Neg, a);
+        break;
+      case Op::Div:
+        if (is(b, 1)) return a;
+        if (is_const(b) && value(b) != 0) return emit(Op::Mul, a, c(1 / value(b)));
+        break;
+      case Op::Neg:
+        if (tape_.code[a].op == Op::Neg) return tape_.code[a].a;
+        break;
+      case Op::Min:
+      case Op::Max:
+        if (a == b) return a;
+        break;
+      case Op::Pow:
+        if (is(b, 1)) return a;
+        if (is(b, 2)) return emit(Op::Square, a);
+        if (is(b, 0.5)) return emit(Op::Sqrt, a);
+        break;
+      default: break;
+    }
+    return std::nullopt;
+  }
+
+  static Op expr_op(model::ExprOp op) {
+    using E = model::ExprOp;
+    switch (op) {
+      case E::Neg: return Op::Neg;
+      case E::Abs: return Op::Abs;
+      case E::Sqrt: return Op::Sqrt;
+      case E::Square: return Op::Square;
+      case E::Sin: return Op::Sin;
+      case E::Cos: return Op::Cos;
+      case E::Tan: return Op::Tan;
+      case E::Asin: return Op::Asin;
+      case E::Acos: return Op::Acos;
+      case E::Atan: return Op::Atan;
+      case E::Exp: return Op::Exp;
+      case E::Log: return Op::Log;
+      case E::Floor: return Op::Floor;
+      case E::Ceil: return Op::Ceil;
+      case E::Round: return Op::Round;
+      case E::Sign: return Op::Sign;
+      case E::Add: return Op::Add;
+      case E::Sub: return Op::Sub;
+      case E::Mul: return Op::Mul;
+      case E::Div: return Op::Div;
+      case E::Pow: return Op::Pow;
+      case E::Min: return Op::Min;
+      case E::Max: return Op::Max;
+      case E::Atan2: return Op::Atan2;
+      case E::Mod: return Op::Mod;
+      default: break;
+    }
+    throw Error(ErrorCode::Unsupported, "formula", "compile: formula op without a tape op");
+  }
+
+  // --- arithmetic helpers ------------------------------------------------------------------
+  Reg add(Reg a, Reg b) { return emit(Op::Add, a, b); }
+  Reg sub(Reg a, Reg b) { return emit(Op::Sub, a, b); }
+  Reg mul(Reg a, Reg b) { return emit(Op::Mul, a, b); }
+  Reg div(Reg a, Reg b) { return emit(Op::Div, a, b); }
+  Reg neg(Reg a) { return emit(Op::Neg, a); }
+  Reg min(Reg a, Reg b) { return emit(Op::Min, a, b); }
+  Reg max(Reg a, Reg b) { return emit(Op::Max, a, b); }
+  Reg sq(Reg a) { return emit(Op::Square, a); }
+  Reg sqrt(Reg a) { return emit(Op::Sqrt, a); }
+  Reg abs(Reg a) { return emit(Op::Abs, a); }
+  Reg addc(Reg a, double v) { return add(a, c(v)); }
+  Reg mulc(Reg a, double v) { return mul(a, c(v)); }
+  Reg pos(Reg a) { return max(a, c(0)); }  // [a]+
+  Reg len2(Reg a, Reg b) { return sqrt(add(sq(a), sq(b))); }
+  Reg len3(Reg a, Reg b, Reg d) { return sqrt(add(add(sq(a), sq(b)), sq(d))); }
+  Reg clamp(Reg a, double lo, double hi) { return min(max(a, c(lo)), c(hi)); }
+
+  // Exact distance to a box of half sizes h (also used by cylinders in the (rho, z) plane).
+  Reg box_distance(const std::vector<Reg>& q) {
+    Reg outside = c(0), inside = q[0];
+    for (Reg qi : q) outside = add(outside, sq(pos(qi)));
+    for (std::size_t i = 1; i < q.size(); ++i) inside = max(inside, q[i]);
+    return add(sqrt(outside), min(inside, c(0)));
+  }
+
+  Reg rho(const Coords& p) { return len2(p.x, p.y); }
+
+  Reg cone_field(const Coords& p, double r1, double r2, double h) {
+    const Reg slab = sub(abs(addc(p.z, -h / 2)), c(h / 2));
+    const Reg radius = addc(mulc(p.z, (r2 - r1) / h), r1);
+    const double cos_a = h / std::hypot(h, r1 - r2);
+    return max(slab, mulc(sub(rho(p), radius), cos_a));
+  }
+
+  Reg torus_field(const Coords& p, double R, double r) {
+    return addc(len2(addc(rho(p), -R), p.z), -r);
+  }
+
+  Reg ellipsoid_field(const Coords& p, double a, double b, double cc) {
+    const Reg k = len3(mulc(p.x, 1 / a), mulc(p.y, 1 / b), mulc(p.z, 1 / cc));
+    return mulc(addc(k, -1), std::min({a, b, cc}));
+  }
+
+  // Image of the coordinates under the inverse of the affine map m.
+  Coords apply_inverse(const Mat4& m, const Coords& p) {
+    const Mat4 inv = m.inverse();
+    const Reg in[3] = {p.x, p.y, p.z};
+    Reg out[3];
+    for (int i = 0; i < 3; ++i) {
+      Reg acc = c(inv(i, 3));
+      for (int j = 0; j < 3; ++j)
+        if (inv(i, j) != 0) acc = add(acc, mulc(in[j], inv(i, j)));
+      out[i] = acc;
+    }
+    return {out[0], out[1], out[2]};
+  }
+
+  // Rotation of the point about z by -angle (a register), i.e. into the frame of a copy.
+  Coords rotate_z_inverse(const Coords& p, Reg angle) {
+    const Reg cs = emit(Op::Cos, angle), sn = emit(Op::Sin, angle);
+    return {add(mul(cs, p.x), mul(sn, p.y)), sub(mul(cs, p.y), mul(sn, p.x)), p.z};
+  }
+
+  // --- node kinds ----------------------------------------------------------------------------
+  Reg lower(const Shape& s, const Coords& p) {
+    const auto P = s.params();
+    switch (s.kind()) {
+      case NodeKind::Sphere: return addc(len3(p.x, p.y, p.z), -P[0]);
+      case NodeKind::Ellipsoid: return ellipsoid_field(p, P[0], P[1], P[2]);
+      case NodeKind::Box:
+        return box_distance({addc(abs(p.x), -P[0] / 2), addc(abs(p.y), -P[1] / 2),
+                             addc(abs(p.z), -P[2] / 2)});
+      case NodeKind::Cylinder:
+        return box_distance({addc(rho(p), -P[0]), addc(abs(addc(p.z, -P[1] / 2)), -P[1] / 2)});
+      case NodeKind::Cone: return cone_field(p, P[0], P[1], P[2]);
+      case NodeKind::Torus: return torus_field(p, P[0], P[1]);
+      case NodeKind::HalfSpace:
+        return addc(add(add(mulc(p.x, P[0]), mulc(p.y, P[1])), mulc(p.z, P[2])), -P[3]);
+      case NodeKind::Quadric: return quadric(p, P);
+      case NodeKind::Implicit: return formula(s.exprs()[0], p, false);
+      case NodeKind::Explicit: {
+        Reg f = sub(p.z, formula(s.exprs()[0], p, false));
+        f = max(f, sub(c(P[4]), p.z));
+        f = max(f, max(sub(c(P[0]), p.x), addc(p.x, -P[1])));
+        return max(f, max(sub(c(P[2]), p.y), addc(p.y, -P[3])));
+      }
+      case NodeKind::Parametric:
+      case NodeKind::ParametricEllipsoid:
+      case NodeKind::ParametricCylinder:
+      case NodeKind::ParametricCone:
+      case NodeKind::ParametricTorus:
+      case NodeKind::ParametricSeashell: return parametric(s, p);
+      case NodeKind::Union: return fold_children(s, p, Op::Min, false);
+      case NodeKind::Intersection: return fold_children(s, p, Op::Max, false);
+      case NodeKind::Difference: return fold_children(s, p, Op::Max, true);
+      case NodeKind::RUnion: return r_fold(s, p, -1.0, false);
+      case NodeKind::RIntersection: return r_fold(s, p, +1.0, false);
+      case NodeKind::RDifference: return r_fold(s, p, +1.0, true);
+      case NodeKind::SuperEllipticUnion: {
+        const Reg a = shape(s.child(0), p), b = shape(s.child(1), p);
+        const Reg ta = pow_c(pos(sub(c(1), mulc(a, 1 / P[0]))), P[2]);
+        const Reg tb = pow_c(pos(sub(c(1), mulc(b, 1 / P[1]))), P[2]);
+        return sub(sub(c(1), ta), tb);
+      }
+      case NodeKind::SuperEllipticIntersection: {
+        const Reg a = shape(s.child(0), p), b = shape(s.child(1), p);
+        const Reg ta = pow_c(pos(addc(mulc(a, 1 / P[0]), 1)), P[2]);
+        const Reg tb = pow_c(pos(addc(mulc(b, 1 / P[1]), 1)), P[2]);
+        return addc(add(ta, tb), -1);
+      }
+      case NodeKind::DisplacementUnion:
+      case NodeKind::DisplacementIntersection: {
+        const Reg a = shape(s.child(0), p), b = shape(s.child(1), p);
+        const double sign = s.kind() == NodeKind::DisplacementUnion ? -1.0 : 1.0;
+        const Reg r = add(add(a, b), mulc(len2(a, b), sign));
+        const Reg den = addc(add(sq(mulc(a, 1 / P[1])), sq(mulc(b, 1 / P[2]))), 1);
+        return sub(r, div(c(P[0]), den));
+      }
+      case NodeKind::RoundUnion: {
+        const Reg a = shape(s.child(0), p), b = shape(s.child(1), p);
+        const double r = P[0];
+        return sub(max(c(r), min(a, b)), len2(pos(sub(c(r), a)), pos(sub(c(r), b))));
+      }
+      case NodeKind::RoundIntersection:
+      case NodeKind::RoundDifference: {
+        const Reg a = shape(s.child(0), p);
+        Reg b = shape(s.child(1), p);
+        if (s.kind() == NodeKind::RoundDifference) b = neg(b);
+        const double r = P[0];
+        return add(min(c(-r), max(a, b)), len2(pos(addc(a, r)), pos(addc(b, r))));
+      }
+      case NodeKind::Translate:
+      case NodeKind::Rotate:
+      case NodeKind::Scale:
+      case NodeKind::Shear:
+      case NodeKind::Affine: {
+        const Mat4 m = model::transform_matrix(s);
+        // The smallest singular value keeps the transformed field's Lipschitz bound.
+        const Eigen::JacobiSVD<Mat3> svd(m.topLeftCorner<3, 3>());
+        const double smin = svd.singularValues().minCoeff();
+        const Reg f = shape(s.child(0), apply_inverse(m, p));
+        return std::abs(smin - 1) < 1e-12 ? f : mulc(f, smin);
+      }
+      case NodeKind::PolarArray: return polar_array(s, p);
+      case NodeKind::LinearArray: return linear_array(s, p);
+      case NodeKind::Offset: return addc(shape(s.child(0), p), -P[0]);
+      case NodeKind::Shell: {
+        const Reg f = shape(s.child(0), p);
+        return max(f, neg(addc(f, P[0])));
+      }
+      case NodeKind::HelicalSweep: return helical_sweep(s, p);
+    }
+    throw Error(ErrorCode::Unsupported, "shape",
+                "compile: no lowering for node kind " + std::string(s.kind_name()));
+  }
+
+  Reg pow_c(Reg a, double t) {
+    if (t == std::floor(t) && t <= 8) {  // small integer powers as products: exact and cheap
+      Reg r = a;
+      for (int i = 1; i < int(t); ++i) r = mul(r, a);
+      return r;
+    }
+    return emit(Op::Pow, a, c(t));
+  }
+
+  Reg quadric(const Coords& p, std::span<const double> q) {
+    // A x² + B y² + C z² + 2D xy + 2E xz + 2F yz + 2G x + 2H y + 2J z + K
+    const Reg x = p.x, y = p.y, z = p.z;
+    Reg f = c(q[9]);
+    f = add(f, mulc(sq(x), q[0]));
+    f = add(f, mulc(sq(y), q[1]));
+    f = add(f, mulc(sq(z), q[2]));
+    if (q[3] != 0) f = add(f, mulc(mul(x, y), 2 * q[3]));
+    if (q[4] != 0) f = add(f, mulc(mul(x, z), 2 * q[4]));
+    if (q[5] != 0) f = add(f, mulc(mul(y, z), 2 * q[5]));
+    f = add(f, mulc(x, 2 * q[6]));
+    f = add(f, mulc(y, 2 * q[7]));
+    return add(f, mulc(z, 2 * q[8]));
+  }
+
+  Reg fold_children(const Shape& s, const Coords& p, Op op, bool negate_rest) {
+    Reg r = shape(s.child(0), p);
+    for (std::size_t i = 1; i < s.children().size(); ++i) {
+      Reg k = shape(s.child(i), p);
+      r = emit(op, r, negate_rest ? neg(k) : k);
+    }
+    return r;
+  }
+
+  // R-functions: F1 + F2 + sign * sqrt(F1² + F2²), left to right.
+  Reg r_fold(const Shape& s, const Coords& p, double sign, bool negate_rest) {
+    Reg r = shape(s.child(0), p);
+    for (std::size_t i = 1; i < s.children().size(); ++i) {
+      Reg k = shape(s.child(i), p);
+      if (negate_rest) k = neg(k);
+      r = add(add(r, k), mulc(len2(r, k), sign));
+    }
+    return r;
+  }
+
+  Reg parametric(const Shape& s, const Coords& p) {
+    const auto P = s.params();
+    const model::ParametricSurface surf = model::parametric_surface(s);
+    const double t = surf.domain.thickness;
+    const auto own = P.subspan(model::kParametricDomainParams.size());
+    Reg f = 0;
+    switch (s.kind()) {
+      case NodeKind::ParametricEllipsoid: f = ellipsoid_field(p, own[0], own[1], own[2]); break;
+      case NodeKind::ParametricTorus: f = torus_field(p, own[0], own[1]); break;
+      case NodeKind::ParametricCylinder: {
+        const double z0 = own[2] * surf.domain.v0, z1 = own[2] * surf.domain.v1;
+        const Reg side = mulc(addc(len2(mulc(p.x, 1 / own[0]), mulc(p.y, 1 / own[1])), -1),
+                              std::min(own[0], own[1]));
+        const Reg slab = addc(abs(addc(p.z, -(z0 + z1) / 2)), -(z1 - z0) / 2);
+        f = t > 0 ? max(addc(abs(side), -t / 2), slab) : max(side, slab);
+        return f;
+      }
+      case NodeKind::ParametricCone: {
+        const double r1 = own[0], r2 = own[1], r3 = own[2], k = own[3];
+        const double u0 = surf.domain.u0, u1 = surf.domain.u1;
+        const Coords q{p.x, p.y, addc(p.z, -r3 * u0)};
+        const double h = r3 * (u1 - u0);
+        f = cone_field(q, r1 - r2 * u0 / k, std::max(0.0, r1 - r2 * u1 / k), h);
+        if (t > 0) {
+          const Reg slab = addc(abs(addc(q.z, -h / 2)), -h / 2);
+          return max(addc(abs(f), -t / 2), slab);
+        }
+        return f;
+      }
+      default: {
+        const bool closed = surf.domain.closed();
+        if (!closed && t <= 0)
+          throw Error(ErrorCode::Unsupported, "thickness",
+                      std::string(s.kind_name()) +
+                          ": an open surface is not a solid; valid: thickness > 0 to thicken it");
+        std::vector<Vec3> vertices;
+        std::vector<std::array<std::uint32_t, 3>> triangles;
+        tessellate_uniform(surf, options_.parametric_samples, vertices, triangles);
+        if (closed) orient_outward(vertices, triangles);
+        auto field = std::make_shared<SampledSurface>(std::move(vertices), std::move(triangles),
+                                                      closed);
+        tape_.externals.push_back(field);
+        f = emit(Op::External, p.x, p.y, p.z, double(tape_.externals.size() - 1));
+        if (!closed) return addc(f, -t / 2);
+        break;
+      }
+    }
+    return t > 0 ? addc(abs(f), -t / 2) : f;
+  }
+
+  // True when the child's solid provably lies where `inside_region` holds: every cell of its
+  // bounding box is either inside the region or proven outside the solid by interval
+  // arithmetic, splitting undecided cells a few times. Folding an array by symmetry is exact
+  // only then.
+  bool solid_within(const Shape& child, const std::function<bool(const Box3&)>& inside_region) {
+    const Box3 b = bounds(child);
+    if (!b.is_bounded()) return false;
+    IntervalEvaluator ev(compile(child, options_));
+    std::vector<std::pair<Box3, int>> todo{{b, 0}};
+    while (!todo.empty()) {
+      const auto [cell, depth] = todo.back();
+      todo.pop_back();
+      if (inside_region(cell) || ev.eval(cell).all_outside()) continue;
+      if (depth == 5) return false;
+      const Vec3 m = cell.center();
+      for (int k = 0; k < 8; ++k) {
+        const Vec3 lo((k & 1) ? m.x() : cell.lo.x(), (k & 2) ? m.y() : cell.lo.y(),
+                      (k & 4) ? m.z() : cell.lo.z());
+        const Vec3 hi((k & 1) ? cell.hi.x() : m.x(), (k & 2) ? cell.hi.y() : m.y(),
+                      (k & 4) ? cell.hi.z() : m.z());
+        todo.push_back({{lo, hi}, depth + 1});
+      }
+    }
+    return true;
+  }
+
+  // Copy 0 of a polar array must stay in the wedge |angle| < half_step about +x.
+  bool fits_sector(const Shape& child, double half_step) {
+    if (half_step >= kPi / 2) return false;
+    return solid_within(child, [half_step](const Box3& c) {
+      // The wedge is convex, so a box is inside when its xy corners are.
+      if (c.lo.x() <= 0) return false;
+      for (double y : {c.lo.y(), c.hi.y()})
+        for (double x : {c.lo.x(), c.hi.x()})
+          if (std::abs(std::atan2(y, x)) >= half_step) return false;
+      return true;
+    });
+  }
+
+  Reg polar_array(const Shape& s, const Coords& p) {
+    const int n = int(s.param("n"));
+    const double step = model::polar_step_deg(s) * kPi / 180;
+    const bool full = s.param("angle") >= 360;
+    const Shape& child = s.child(0);
+    if (n == 1) return shape(child, p);
+    if (options_.fold_arrays && fits_sector(child, step / 2)) {
+      // Sign-exact: a point in copy k's sector can only be inside copy k.
+      const double mid = full ? kPi : step * (n - 1) / 2;
+      const Reg theta = emit(Op::Atan2, p.y, p.x);
+      const Reg shifted = addc(emit(Op::Mod, addc(theta, kPi - mid), c(2 * kPi)), mid - kPi);
+      Reg k = emit(Op::Round, mulc(shifted, 1 / step));
+      if (!full) k = clamp(k, 0, n - 1);
+      return shape(child, rotate_z_inverse(p, mulc(k, step)));
+    }
+    Reg r = shape(child, p);
+    for (int i = 1; i < n; ++i) r = min(r, shape(child, rotate_z_inverse(p, c(i * step))));
+    return r;
+  }
+
+  Reg linear_array(const Shape& s, const Coords& p) {
+    const int n = int(s.param("n"));
+    const Vec3 step(s.param("dx"), s.param("dy"), s.param("dz"));
+    const Shape& child = s.child(0);
+    auto shifted = [&](Reg k) {
+      return Coords{sub(p.x, mulc(k, step.x())), sub(p.y, mulc(k, step.y())),
+                    sub(p.z, mulc(k, step.z()))};
+    };
+    if (n == 1) return shape(child, p);
+    const double len = step.norm();
+    const Vec3 dir = step / len;
+    // Copy 0 must stay in the slab |p · dir| < len / 2.
+    const bool fits = options_.fold_arrays && solid_within(child, [&](const Box3& c) {
+      double lo = 0, hi = 0;
+      for (int i = 0; i < 3; ++i) {
+        lo += std::min(dir[i] * c.lo[i], dir[i] * c.hi[i]);
+        hi += std::max(dir[i] * c.lo[i], dir[i] * c.hi[i]);
+      }
+      return lo > -len / 2 && hi < len / 2;
+    });
+    if (options_.fold_arrays && fits) {
+      const Reg t = add(add(mulc(p.x, dir.x() / len), mulc(p.y, dir.y() / len)),
+                        mulc(p.z, dir.z() / len));
+      return shape(child, shifted(clamp(emit(Op::Round, t), 0, n - 1)));
+    }
+    Reg r = shape(child, p);
+    for (int i = 1; i < n; ++i) r = min(r, shape(child, shifted(c(i))));
+    return r;
+  }
+
+  Reg helical_sweep(const Shape& s, const Coords& p) {
+    const double pitch = s.param("pitch"), turns = s.param("turns");
+    const Shape& profile = s.child(0);
+    const Box3 b = bounds(profile);
+    if (!b.is_bounded() || b.lo.x() <= 0)
+      throw_out_of_range("helical_sweep", "profile x min", b.lo.x(),
+                         "> 0 (the profile must lie off the axis, in x > 0)");
+    if (b.size().z() >= pitch)
+      throw_out_of_range("helical_sweep", "profile height", b.size().z(),
+                         "< pitch = " + format_number(pitch) + " (windings must not touch)");
+    const double end = 2 * kPi * turns;
+    const Reg r = rho(p);
+    const Reg theta = emit(Op::Mod, emit(Op::Atan2, p.y, p.x), c(2 * kPi));  // [0, 2π)
+    // Winding index: nearest in z, limited to the windings that exist at this angle.
+    const Reg lift = mulc(theta, pitch / (2 * kPi));
+    Reg w = emit(Op::Round, mulc(sub(p.z, lift), 1 / pitch));
+    const Reg w_max = emit(Op::Floor, mulc(sub(c(end), theta), 1 / (2 * kPi)));
+    w = max(min(w, max(w_max, c(0))), c(0));
+    const Reg phi = add(theta, mulc(w, 2 * kPi));
+    const Reg local_z = sub(p.z, mulc(phi, pitch / (2 * kPi)));
+    const Reg f = shape(profile, Coords{r, c(0), local_z});
+    // Past the last angle: the distance to the end half-plane, about rho * sin(overshoot).
+    const Reg over = clamp(addc(phi, -end), -kPi / 2, kPi / 2);
+    return max(f, mul(r, emit(Op::Sin, over)));
+  }
+
+  const CompileOptions& options_;
+  Tape tape_;
+  std::map<std::tuple<Op, Reg, Reg, Reg, double>, Reg> cse_;
+  std::map<std::tuple<const model::Node*, Reg, Reg, Reg>, Reg> shape_memo_;
+  std::map<std::tuple<const void*, Reg, Reg, Reg>, Reg> expr_memo_;
+};
+
+}  // namespace
+
+std::shared_ptr<const Tape> compile(const model::Shape& shape, const CompileOptions& options) {
+  Lowering l(options);
+  const Coords p = l.inputs();
+  const Reg out = l.shape(shape, p);
+  auto tape = std::make_shared<Tape>(l.finish(out));
+  tape->bounds = bounds(shape);
+  return tape;
+}
+
+std::shared_ptr<const Tape> compile(const model::Expr& formula, bool uv) {
+  const CompileOptions options;
+  Lowering l(options);
+  const Coords p = l.inputs();
+  const Reg out = l.formula(formula, p, uv);
+  return std::make_shared<Tape>(l.finish(out));
+}
+
+}  // namespace frep::field

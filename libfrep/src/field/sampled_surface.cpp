@@ -1,0 +1,609 @@
+// SPDX-License-Identifier: MIT
+// SampledSurface (an AABB tree with closest-point queries, signed by pseudo-normals) and the
+// uniform tessellation of parametric surfaces that feeds it.
+#include "frep/field/sampled_surface.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <unordered_map>
+
+#include "frep/error.hpp"
+
+namespace frep::field {
+namespace {
+
+using Triangle = std::array<std::uint32_t, 3>;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::uint32_t kLeafSize = 4;
+constexpr int kSahBins = 16;
+// Below this depth the build splits at the median, which bounds the depth (and so the
+// traversal stack) whatever the triangle distribution.
+constexpr int kSahMaxDepth = 40;
+constexpr int kStackSize = 128;
+
+// Where on a triangle the closest point lies: inside, on edge k (corner k to k+1), on corner k.
+enum class Feature : std::uint8_t { Face, Edge0, Edge1, Edge2, Vertex0, Vertex1, Vertex2 };
+
+struct Closest {
+  Vec3 point;
+  Feature feature;
+};
+
+Feature edge_feature(int k) {
+  return static_cast<Feature>(static_cast<int>(Feature::Edge0) + k);
+}
+Feature vertex_feature(int k) {
+  return static_cast<Feature>(static_cast<int>(Feature::Vertex0) + k);
+}
+
+// Closest point on the three edges; used for degenerate triangles, where the face case of the
+// region test would divide by a vanishing area.
+Closest closest_on_edges(const Vec3& p, const std::array<Vec3, 3>& c) {
+  Closest best{c[0], Feature::Vertex0};
+  double best_d2 = kInf;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3& a = c[k];
+    const Vec3 ab = c[(k + 1) % 3] - a;
+    const double len2 = ab.squaredNorm();
+    double t = len2 > 0 ? (p - a).dot(ab) / len2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    const Vec3 q = a + t * ab;
+    const double d2 = (p - q).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      const Feature f = t <= 0   ? vertex_feature(k)
+                        : t >= 1 ? vertex_feature((k + 1) % 3)
+                                 : edge_feature(k);
+      best = {q, f};
+    }
+  }
+  return best;
+}
+
+// Closest point on a triangle by its Voronoi regions (vertex, edge, face), in the order that
+// lets each test reuse the dot products of the previous ones.
+Closest closest_on_triangle(const Vec3& p, const std::array<Vec3, 3>& c, bool degenerate) {
+  if (degenerate) return closest_on_edges(p, c);
+  const Vec3& a = c[0];
+  const Vec3& b = c[1];
+  const Vec3& cc = c[2];
+  const Vec3 ab = b - a;
+  const Vec3 ac = cc - a;
+
+  const Vec3 ap = p - a;
+  const double d1 = ab.dot(ap);
+  const double d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return {a, Feature::Vertex0};
+
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp);
+  const double d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return {b, Feature::Vertex1};
+
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double den = d1 - d3;
+    return {den > 0 ? Vec3(a + (d1 / den) * ab) : a, Feature::Edge0};
+  }
+
+  const Vec3 cp = p - cc;
+  const double d5 = ab.dot(cp);
+  const double d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return {cc, Feature::Vertex2};
+
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double den = d2 - d6;
+    return {den > 0 ? Vec3(a + (d2 / den) * ac) : a, Feature::Edge2};
+  }
+
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+    const double den = (d4 - d3) + (d5 - d6);
+    return {den > 0 ? Vec3(b + ((d4 - d3) / den) * (cc - b)) : b, Feature::Edge1};
+  }
+
+  const double sum = va + vb + vc;
+  const double v = vb / sum;
+  const double w = vc / sum;
+  // Rounding on a near-degenerate triangle can land here with weights outside the triangle.
+  if (!(sum > 0) || !(v >= 0 && w >= 0 && v + w <= 1)) return closest_on_edges(p, c);
+  return {a + v * ab + w * ac, Feature::Face};
+}
+
+double box_distance2(const Vec3& lo, const Vec3& hi, const Vec3& p) {
+  const Vec3 d = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
+  return d.squaredNorm();
+}
+
+double box_area(const Box3& b) {
+  if (b.is_empty()) return 0;
+  const Vec3 s = b.size();
+  return s.x() * s.y() + s.y() * s.z() + s.z() * s.x();
+}
+
+std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | b;
+}
+
+}  // namespace
+
+struct SampledSurface::Tree {
+  // Internal node: count == 0, left child at index + 1, right child at `first`.
+  // Leaf: triangles [first, first + count) in tree order.
+  struct Node {
+    Vec3 lo, hi;
+    std::uint32_t first = 0;
+    std::uint32_t count = 0;
+  };
+
+  struct Hit {
+    double d2 = kInf;
+    std::uint32_t slot = 0;  // triangle in tree order
+    Closest closest{Vec3::Zero(), Feature::Face};
+  };
+
+  struct BuildItem {
+    Box3 box;
+    Vec3 centroid;
+    std::uint32_t triangle;
+  };
+
+  std::vector<Node> nodes;
+  // Per triangle, in tree order, so a leaf reads contiguous memory.
+  std::vector<std::array<Vec3, 3>> corners;
+  std::vector<std::uint8_t> degenerate;
+  std::vector<Vec3> face_normal;                 // unit, or zero when degenerate
+  std::vector<std::array<Vec3, 3>> edge_normal;  // edge k: sum of the adjacent face normals
+  std::vector<Triangle> indices;
+  std::vector<Vec3> vertex_normal;  // angle-weighted, per input vertex
+  Box3 box;
+  double on_surface_tolerance = 0;
+
+  Tree(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles);
+
+  std::uint32_t build(std::vector<BuildItem>& items, std::uint32_t begin, std::uint32_t end,
+                      int depth);
+  Hit closest(const Vec3& p) const;
+  Vec3 pseudo_normal(const Hit& hit) const;
+  bool inside(const Vec3& p, const Hit& hit) const {
+    return (p - hit.closest.point).dot(pseudo_normal(hit)) < 0;
+  }
+};
+
+SampledSurface::Tree::Tree(const std::vector<Vec3>& vertices,
+                           const std::vector<Triangle>& triangles) {
+  for (const Vec3& v : vertices) box = box.united({v, v});
+  on_surface_tolerance = 1e-10 * std::max(box.size().norm(), 1e-300);
+
+  const auto count = static_cast<std::uint32_t>(triangles.size());
+  std::vector<BuildItem> items(count);
+  for (std::uint32_t t = 0; t < count; ++t) {
+    const Vec3& a = vertices[triangles[t][0]];
+    const Vec3& b = vertices[triangles[t][1]];
+    const Vec3& c = vertices[triangles[t][2]];
+    items[t] = {Box3{a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)}, (a + b + c) / 3.0, t};
+  }
+  nodes.reserve(2 * (count / kLeafSize + 1));
+  build(items, 0, count, 0);
+
+  // Face normals and vertex normals from the input order; everything else in tree order.
+  std::vector<Vec3> input_face_normal(count, Vec3::Zero());
+  std::vector<std::uint8_t> input_degenerate(count, 0);
+  vertex_normal.assign(vertices.size(), Vec3::Zero());
+  std::unordered_map<std::uint64_t, Vec3> edge_sum;
+  edge_sum.reserve(count * 3 / 2 + 1);
+  for (std::uint32_t t = 0; t < count; ++t) {
+    const Triangle& tri = triangles[t];
+    const Vec3& a = vertices[tri[0]];
+    const Vec3& b = vertices[tri[1]];
+    const Vec3& c = vertices[tri[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const double len = n.norm();
+    const bool degen = !(len > 1e-14 * (b - a).norm() * (c - a).norm());
+    input_degenerate[t] = degen ? 1 : 0;
+    const Vec3 unit = degen ? Vec3::Zero() : Vec3(n / len);
+    input_face_normal[t] = unit;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& p = vertices[tri[k]];
+      const Vec3 e1 = vertices[tri[(k + 1) % 3]] - p;
+      const Vec3 e2 = vertices[tri[(k + 2) % 3]] - p;
+      const double angle = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
+      vertex_normal[tri[k]] += angle * unit;
+      auto [it, fresh] = edge_sum.try_emplace(edge_key(tri[k], tri[(k + 1) % 3]), unit);
+      if (!fresh) it->second += unit;
+    }
+  }
+
+  corners.resize(count);
+  degenerate.resize(count);
+  face_normal.resize(count);
+  edge_normal.resize(count);
+  indices.resize(count);
+  for (std::uint32_t s = 0; s < count; ++s) {
+    const std::uint32_t t = items[s].triangle;
+    const Triangle& tri = triangles[t];
+    indices[s] = tri;
+    degenerate[s] = input_degenerate[t];
+    face_normal[s] = input_face_normal[t];
+    for (int k = 0; k < 3; ++k) {
+      corners[s][k] = vertices[tri[k]];
+      edge_normal[s][k] = edge_sum.at(edge_key(tri[k], tri[(k + 1) % 3]));
+    }
+  }
+}
+
+std::uint32_t SampledSurface::Tree::build(std::vector<BuildItem>& items, std::uint32_t begin,
+                                          std::uint32_t end, int depth) {
+  const auto index = static_cast<std::uint32_t>(nodes.size());
+  nodes.emplace_back();
+  Box3 bounds, centroids;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    bounds = bounds.united(items[i].box);
+    centroids = centroids.united({items[i].centroid, items[i].centroid});
+  }
+  nodes[index].lo = bounds.lo;
+  nodes[index].hi = bounds.hi;
+  const std::uint32_t count = end - begin;
+  if (count <= kLeafSize) {
+    nodes[index].first = begin;
+    nodes[index].count = count;
+    return index;
+  }
+
+  int axis = 0;
+  const Vec3 extent = centroids.size();
+  if (extent.y() > extent[axis]) axis = 1;
+  if (extent.z() > extent[axis]) axis = 2;
+  const double lo = centroids.lo[axis];
+  const double width = extent[axis];
+
+  std::uint32_t mid = begin + count / 2;
+  bool split_done = false;
+  if (depth < kSahMaxDepth && width > 0) {
+    // Binned surface-area heuristic along the widest centroid axis.
+    auto bin_of = [&](const BuildItem& item) {
+      const int b = static_cast<int>((item.centroid[axis] - lo) / width * kSahBins);
+      return std::clamp(b, 0, kSahBins - 1);
+    };
+    std::array<Box3, kSahBins> bin_box;
+    std::array<std::uint32_t, kSahBins> bin_count{};
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const int b = bin_of(items[i]);
+      bin_box[b] = bin_box[b].united(items[i].box);
+      ++bin_count[b];
+    }
+    std::array<double, kSahBins> left_cost{};
+    Box3 acc;
+    std::uint32_t n = 0;
+    for (int b = 0; b < kSahBins - 1; ++b) {
+      acc = acc.united(bin_box[b]);
+      n += bin_count[b];
+      left_cost[b] = box_area(acc) * n;
+    }
+    double best_cost = kInf;
+    int best_bin = -1;
+    acc = Box3::empty();
+    n = 0;
+    for (int b = kSahBins - 1; b > 0; --b) {
+      acc = acc.united(bin_box[b]);
+      n += bin_count[b];
+      const std::uint32_t left_n = count - n;
+      if (n == 0 || left_n == 0) continue;
+      const double cost = left_cost[b - 1] + box_area(acc) * n;
+      if (cost < best_cost) {
+        best_cost = cost;
+        best_bin = b;
+      }
+    }
+    if (best_bin > 0) {
+      auto it = std::partition(items.begin() + begin, items.begin() + end,
+                               [&](const BuildItem& item) { return bin_of(item) < best_bin; });
+      mid = static_cast<std::uint32_t>(it - items.begin());
+      split_done = mid > begin && mid < end;
+    }
+  }
+  if (!split_done) {
+    mid = begin + count / 2;
+    std::nth_element(items.begin() + begin, items.begin() + mid, items.begin() + end,
+                     [axis](const BuildItem& x, const BuildItem& y) {
+                       return x.centroid[axis] < y.centroid[axis];
+                     });
+  }
+
+  build(items, begin, mid, depth + 1);  // lands at index + 1
+  const std::uint32_t right = build(items, mid, end, depth + 1);
+  nodes[index].first = right;
+  nodes[index].count = 0;
+  return index;
+}
+
+SampledSurface::Tree::Hit SampledSurface::Tree::closest(const Vec3& p) const {
+  Hit best;
+  struct Pending {
+    std::uint32_t node;
+    double d2;
+  };
+  std::array<Pending, kStackSize> stack;
+  int top = 0;
+  stack[top++] = {0, box_distance2(nodes[0].lo, nodes[0].hi, p)};
+  while (top > 0) {
+    const Pending next = stack[--top];
+    if (next.d2 >= best.d2) continue;
+    std::uint32_t index = next.node;
+    // Walk down toward the nearer child, leaving the farther one on the stack.
+    while (nodes[index].count == 0) {
+      std::uint32_t near = index + 1;
+      std::uint32_t far = nodes[index].first;
+      double near_d2 = box_distance2(nodes[near].lo, nodes[near].hi, p);
+      double far_d2 = box_distance2(nodes[far].lo, nodes[far].hi, p);
+      if (far_d2 < near_d2) {
+        std::swap(near, far);
+        std::swap(near_d2, far_d2);
+      }
+      if (far_d2 < best.d2) stack[top++] = {far, far_d2};
+      if (near_d2 >= best.d2) {
+        index = std::numeric_limits<std::uint32_t>::max();
+        break;
+      }
+      index = near;
+    }
+    if (index == std::numeric_limits<std::uint32_t>::max()) continue;
+    const Node& leaf = nodes[index];
+    for (std::uint32_t s = leaf.first; s < leaf.first + leaf.count; ++s) {
+      const Closest c = closest_on_triangle(p, corners[s], degenerate[s] != 0);
+      const double d2 = (p - c.point).squaredNorm();
+      if (d2 < best.d2) best = {d2, s, c};
+    }
+  }
+  return best;
+}
+
+Vec3 SampledSurface::Tree::pseudo_normal(const Hit& hit) const {
+  switch (hit.closest.feature) {
+    case Feature::Face:
+      return face_normal[hit.slot];
+    case Feature::Edge0:
+      return edge_normal[hit.slot][0];
+    case Feature::Edge1:
+      return edge_normal[hit.slot][1];
+    case Feature::Edge2:
+      return edge_normal[hit.slot][2];
+    case Feature::Vertex0:
+      return vertex_normal[indices[hit.slot][0]];
+    case Feature::Vertex1:
+      return vertex_normal[indices[hit.slot][1]];
+    case Feature::Vertex2:
+      return vertex_normal[indices[hit.slot][2]];
+  }
+  return face_normal[hit.slot];
+}
+
+SampledSurface::SampledSurface(std::vector<Vec3> vertices, std::vector<Triangle> triangles,
+                               bool closed)
+    : closed_(closed) {
+  if (vertices.empty() || triangles.empty()) {
+    throw Error(ErrorCode::InvalidParameter, "triangles",
+                "SampledSurface: empty mesh (" + std::to_string(vertices.size()) + " vertices, " +
+                    std::to_string(triangles.size()) + " triangles)");
+  }
+  if (vertices.size() > std::numeric_limits<std::uint32_t>::max() ||
+      triangles.size() > std::numeric_limits<std::uint32_t>::max() / 2) {
+    throw Error(
+        ErrorCode::InvalidParameter, "triangles",
+        "SampledSurface: mesh too large (" + std::to_string(triangles.size()) + " triangles)");
+  }
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    if (!vertices[i].allFinite()) {
+      throw Error(ErrorCode::InvalidParameter, "vertices",
+                  "SampledSurface: vertex " + std::to_string(i) + " is not finite");
+    }
+  }
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    for (const std::uint32_t index : triangles[t]) {
+      if (index >= vertices.size()) {
+        throw Error(ErrorCode::InvalidParameter, "triangles",
+                    "SampledSurface: triangle " + std::to_string(t) + " has vertex index " +
+                        std::to_string(index) + ", out of range for " +
+                        std::to_string(vertices.size()) + " vertices");
+      }
+    }
+  }
+  tree_ = std::make_unique<Tree>(vertices, triangles);
+}
+
+SampledSurface::~SampledSurface() = default;
+
+double SampledSurface::value(const Vec3& p) const {
+  // Far away (or undefined) is outside; keeps the query loop away from inf/NaN comparisons.
+  if (!p.allFinite()) return kInf;
+  const Tree::Hit hit = tree_->closest(p);
+  // Beyond ~1e154 mm squared distances overflow and nothing is found; the distance to the box
+  // centre is then right to far better than a part in 1e100, and such a point is outside.
+  if (!(hit.d2 < kInf)) return (p - tree_->box.center()).stableNorm();
+  const double d = std::sqrt(hit.d2);
+  if (!closed_) return d;
+  return tree_->inside(p, hit) ? -d : d;
+}
+
+Interval SampledSurface::interval(const Box3& box) const {
+  if (!box.is_bounded()) return {-kInf, kInf};
+  const double centre = value(box.center());
+  const double half = 0.5 * box.size().norm();
+  // A few ulps of slack so rounding in the distance never makes the bound unsound.
+  const double slack = 1e-12 * (std::abs(centre) + half + tree_->box.size().norm());
+  return {centre - half - slack, centre + half + slack};
+}
+
+Vec3 SampledSurface::gradient(const Vec3& p) const {
+  if (!p.allFinite()) return Vec3::Zero();
+  const Tree::Hit hit = tree_->closest(p);
+  if (!(hit.d2 < kInf)) return (p - tree_->box.center()).stableNormalized();
+  const Vec3 away = p - hit.closest.point;
+  const double d = away.norm();
+  if (d > tree_->on_surface_tolerance) {
+    const double sign = closed_ && tree_->inside(p, hit) ? -1.0 : 1.0;
+    return away * (sign / d);
+  }
+  // On the surface the direction to the closest point is undefined; the pseudo-normal is the
+  // limit from outside.
+  const Vec3 n = tree_->pseudo_normal(hit);
+  const double len = n.norm();
+  return len > 0 ? Vec3(n / len) : Vec3::UnitZ();
+}
+
+Box3 SampledSurface::bounds() const {
+  return tree_->box;
+}
+
+namespace {
+
+// Union-find over grid points, for welding seams and collapsing poles in any combination.
+struct DisjointSets {
+  std::vector<std::uint32_t> parent;
+  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) {
+      parent[x] = parent[parent[x]];
+      x = parent[x];
+    }
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+}  // namespace
+
+void tessellate_uniform(const model::ParametricSurface& surface, int samples,
+                        std::vector<Vec3>& vertices, std::vector<Triangle>& triangles) {
+  const model::ParametricDomain& dom = surface.domain;
+  const std::string owner = "tessellate_uniform";
+  require(samples >= 3 && samples <= 16384, owner, "samples", samples, "3 <= samples <= 16384");
+  require(std::isfinite(dom.u0), owner, "u0", dom.u0, "finite");
+  require(std::isfinite(dom.v0), owner, "v0", dom.v0, "finite");
+  require(std::isfinite(dom.u1) && dom.u1 > dom.u0, owner, "u1", dom.u1, "u1 > u0, finite");
+  require(std::isfinite(dom.v1) && dom.v1 > dom.v0, owner, "v1", dom.v1, "v1 > v0, finite");
+
+  const auto n = static_cast<std::uint32_t>(samples);
+  const std::uint32_t side = n + 1;
+  auto grid = [side](std::uint32_t i, std::uint32_t j) { return i * side + j; };
+
+  DisjointSets sets(static_cast<std::size_t>(side) * side);
+  std::vector<std::uint8_t> on_pole(static_cast<std::size_t>(side) * side, 0);
+  for (std::uint32_t k = 0; k <= n; ++k) {
+    if (dom.periodic_u) sets.unite(grid(0, k), grid(n, k));
+    if (dom.periodic_v) sets.unite(grid(k, 0), grid(k, n));
+  }
+  auto collapse = [&](bool pole, std::uint32_t i0, std::uint32_t di, std::uint32_t j0,
+                      std::uint32_t dj) {
+    if (!pole) return;
+    for (std::uint32_t k = 0; k <= n; ++k) {
+      const std::uint32_t g = grid(i0 + k * di, j0 + k * dj);
+      sets.unite(grid(i0, j0), g);
+      on_pole[g] = 1;
+    }
+  };
+  collapse(dom.pole_u0, 0, 0, 0, 1);
+  collapse(dom.pole_u1, n, 0, 0, 1);
+  collapse(dom.pole_v0, 0, 1, 0, 0);
+  collapse(dom.pole_v1, 0, 1, n, 0);
+
+  // Each welded class becomes one vertex at the mean of its distinct samples; the far copy of
+  // a periodic seam repeats the near one, so it would weigh that sample twice in a pole.
+  std::vector<std::uint32_t> vertex_of(static_cast<std::size_t>(side) * side);
+  std::vector<std::uint32_t> root_vertex(static_cast<std::size_t>(side) * side,
+                                         std::numeric_limits<std::uint32_t>::max());
+  std::vector<Vec3> sum;
+  std::vector<double> weight;
+  std::vector<std::uint8_t> pole_class;
+  for (std::uint32_t i = 0; i <= n; ++i) {
+    for (std::uint32_t j = 0; j <= n; ++j) {
+      const std::uint32_t g = grid(i, j);
+      const std::uint32_t root = sets.find(g);
+      if (root_vertex[root] == std::numeric_limits<std::uint32_t>::max()) {
+        root_vertex[root] = static_cast<std::uint32_t>(sum.size());
+        sum.emplace_back(Vec3::Zero());
+        weight.push_back(0);
+        pole_class.push_back(0);
+      }
+      const std::uint32_t vi = root_vertex[root];
+      vertex_of[g] = vi;
+      if (on_pole[g]) pole_class[vi] = 1;
+      const bool repeat = (dom.periodic_u && i == n) || (dom.periodic_v && j == n);
+      if (repeat) continue;
+      const double u = dom.u0 + (dom.u1 - dom.u0) * i / n;
+      const double v = dom.v0 + (dom.v1 - dom.v0) * j / n;
+      const Vec3 r(model::evaluate(surface.r[0], u, v, 0), model::evaluate(surface.r[1], u, v, 0),
+                   model::evaluate(surface.r[2], u, v, 0));
+      if (!r.allFinite()) {
+        // A formula may be singular exactly at a pole (e.g. 0/0); the rest of the side decides.
+        if (on_pole[g]) continue;
+        throw Error(ErrorCode::Evaluation, "r",
+                    owner + ": r(u, v) is not finite at u = " + format_number(u) +
+                        ", v = " + format_number(v));
+      }
+      sum[vi] += r;
+      weight[vi] += 1;
+    }
+  }
+
+  vertices.assign(sum.size(), Vec3::Zero());
+  for (std::size_t k = 0; k < sum.size(); ++k) {
+    if (weight[k] == 0) {
+      throw Error(ErrorCode::Evaluation, "r",
+                  owner + ": r(u, v) is not finite anywhere on a pole side");
+    }
+    vertices[k] = sum[k] / weight[k];
+  }
+
+  triangles.clear();
+  triangles.reserve(2 * static_cast<std::size_t>(n) * n);
+  auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    // Collapsed at a pole (or a weld): no area, and no edge the manifold needs.
+    if (a == b || b == c || c == a) return;
+    triangles.push_back({a, b, c});
+  };
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t j = 0; j < n; ++j) {
+      // Counter-clockwise in the (u, v) plane, so the normal follows ∂r/∂u × ∂r/∂v.
+      const std::uint32_t a = vertex_of[grid(i, j)];
+      const std::uint32_t b = vertex_of[grid(i + 1, j)];
+      const std::uint32_t c = vertex_of[grid(i + 1, j + 1)];
+      const std::uint32_t d = vertex_of[grid(i, j + 1)];
+      // The shorter diagonal gives better-shaped triangles and a smaller chord error.
+      if ((vertices[a] - vertices[c]).squaredNorm() <= (vertices[b] - vertices[d]).squaredNorm()) {
+        emit(a, b, c);
+        emit(a, c, d);
+      } else {
+        emit(a, b, d);
+        emit(b, c, d);
+      }
+    }
+  }
+}
+
+void orient_outward(std::vector<Vec3>& vertices, std::vector<Triangle>& triangles) {
+  if (vertices.empty()) return;
+  // Relative to the box centre: the volume sum is translation-invariant for a closed mesh, but
+  // far from the origin it would cancel large terms.
+  Box3 box;
+  for (const Vec3& v : vertices) box = box.united({v, v});
+  const Vec3 o = box.center();
+  double volume6 = 0;
+  for (const Triangle& t : triangles) {
+    volume6 += (vertices[t[0]] - o).dot((vertices[t[1]] - o).cross(vertices[t[2]] - o));
+  }
+  if (volume6 >= 0) return;
+  for (Triangle& t : triangles) std::swap(t[1], t[2]);
+}
+
+}  // namespace frep::field

@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: MIT
+// Shape handle: parameter lookup, structural equality, DAG statistics.
+#include "frep/model/shape.hpp"
+
+#include <sstream>
+#include <unordered_set>
+
+#include "frep/error.hpp"
+
+namespace frep::model {
+
+double Shape::param(std::string_view name) const {
+  const auto names = info(kind()).params;
+  for (std::size_t i = 0; i < names.size() && i < node_->params.size(); ++i)
+    if (names[i] == name) return node_->params[i];
+  throw Error(ErrorCode::InvalidParameter, std::string(name),
+              std::string(kind_name()) + ": no parameter called '" + std::string(name) + "'");
+}
+
+Shape make_shape(NodeKind kind, std::vector<double> params, std::vector<Shape> children,
+                 std::vector<Expr> exprs, Box3 user_bounds) {
+  auto n = std::make_shared<Node>();
+  n->kind = kind;
+  n->params = std::move(params);
+  n->children = std::move(children);
+  n->exprs = std::move(exprs);
+  n->user_bounds = user_bounds;
+  return Shape(std::move(n));
+}
+
+bool equal(const Shape& a, const Shape& b) {
+  if (a.id() == b.id()) return true;
+  const Node& x = a.node();
+  const Node& y = b.node();
+  if (x.kind != y.kind || x.params != y.params || x.children.size() != y.children.size() ||
+      x.exprs.size() != y.exprs.size())
+    return false;
+  if (x.user_bounds.lo != y.user_bounds.lo || x.user_bounds.hi != y.user_bounds.hi) return false;
+  for (std::size_t i = 0; i < x.exprs.size(); ++i)
+    if (!equal(x.exprs[i], y.exprs[i])) return false;
+  for (std::size_t i = 0; i < x.children.size(); ++i)
+    if (!equal(x.children[i], y.children[i])) return false;
+  return true;
+}
+
+namespace {
+void count(const Shape& s, std::unordered_set<const Node*>& seen) {
+  if (!seen.insert(s.id()).second) return;
+  for (const auto& c : s.children()) count(c, seen);
+}
+
+void dump(std::ostream& os, const Shape& s, int depth) {
+  os << std::string(std::size_t(depth) * 2, ' ') << s.kind_name() << '(';
+  const auto names = info(s.kind()).params;
+  for (std::size_t i = 0; i < s.params().size(); ++i) {
+    if (i) os << ", ";
+    if (i < names.size()) os << names[i] << '=';
+    os << format_number(s.params()[i]);
+  }
+  for (std::size_t i = 0; i < s.exprs().size(); ++i)
+    os << (i || !s.params().empty() ? ", " : "") << to_string(s.exprs()[i]);
+  os << ")\n";
+  for (const auto& c : s.children()) dump(os, c, depth + 1);
+}
+}  // namespace
+
+std::size_t node_count(const Shape& s) {
+  std::unordered_set<const Node*> seen;
+  count(s, seen);
+  return seen.size();
+}
+
+std::string to_debug_string(const Shape& s) {
+  std::ostringstream os;
+  dump(os, s, 0);
+  return os.str();
+}
+
+}  // namespace frep::model

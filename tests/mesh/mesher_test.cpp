@@ -1,0 +1,291 @@
+// SPDX-License-Identifier: MIT
+// Tests of mesh_shape(): closed, oriented, accurate meshes; threads, cancel, errors.
+#include "frep/mesh/mesher.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <thread>
+
+#include "frep/error.hpp"
+#include "frep/model.hpp"
+
+namespace frep::mesh {
+namespace {
+
+using std::numbers::pi;
+
+// The checks every mesh of a solid must pass: closed, one orientation, no slivers, and an
+// outward winding (positive volume).
+void expect_valid_solid(const TriMesh& m) {
+  ASSERT_FALSE(m.empty());
+  const TopologyReport r = check_topology(m);
+  EXPECT_EQ(r.boundary_edges, 0u);
+  EXPECT_EQ(r.nonmanifold_edges, 0u);
+  EXPECT_EQ(r.misoriented_edges, 0u);
+  EXPECT_EQ(r.degenerate_triangles, 0u);
+  EXPECT_GT(signed_volume(m), 0.0);
+}
+
+// V - E + F; every edge has two triangles in a closed mesh, so E = 3F / 2.
+long euler_characteristic(const TriMesh& m) {
+  return long(m.vertices.size()) - long(3 * m.triangles.size() / 2) + long(m.triangles.size());
+}
+
+double max_radial_error(const TriMesh& m, double r) {
+  double worst = 0;
+  for (const Vec3& p : m.vertices) worst = std::max(worst, std::abs(p.norm() - r));
+  return worst;
+}
+
+TEST(mesh_shape, sphere_volume) {
+  const TriMesh m = mesh_shape(model::sphere(10), {.resolution = 0.5});
+  expect_valid_solid(m);
+  EXPECT_EQ(euler_characteristic(m), 2);
+  const double exact = 4.0 / 3.0 * pi * 1000;
+  EXPECT_NEAR(signed_volume(m), exact, 0.01 * exact);
+  EXPECT_NEAR(surface_area(m), 4 * pi * 100, 0.01 * 4 * pi * 100);
+  // Crossings are solved on the real field, so the error is set by the 1e-3 clamp at edge
+  // ends (1e-3 of a diagonal of 0.87 mm), not by the resolution.
+  EXPECT_LT(max_radial_error(m, 10), 1e-3);
+  const Box3 box = bounding_box(m);
+  EXPECT_NEAR(box.lo.x(), -10, 0.05);
+  EXPECT_NEAR(box.hi.z(), 10, 0.05);
+}
+
+TEST(mesh_shape, sphere_normals_point_outward) {
+  const TriMesh m = mesh_shape(model::sphere(10), {.resolution = 1.0});
+  std::size_t inward = 0;
+  for (const Triangle& t : m.triangles) {
+    const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+    if ((b - a).cross(c - a).dot(a + b + c) <= 0) ++inward;
+  }
+  EXPECT_EQ(inward, 0u);
+}
+
+TEST(mesh_shape, box_volume_and_faces) {
+  // Off the grid, so faces fall between grid planes; corners and edges are bevelled by about a
+  // cell, which the tolerance allows for.
+  const TriMesh m = mesh_shape(model::translate(model::box(20, 10, 6), 0.13, -0.21, 0.07),
+                               {.resolution = 0.25});
+  expect_valid_solid(m);
+  EXPECT_EQ(euler_characteristic(m), 2);
+  EXPECT_NEAR(signed_volume(m), 1200.0, 0.02 * 1200.0);
+  const Box3 b = bounding_box(m);
+  EXPECT_NEAR(b.lo.x(), -9.87, 0.25);
+  EXPECT_NEAR(b.hi.x(), 10.13, 0.25);
+  EXPECT_NEAR(b.lo.z(), -2.93, 0.25);
+  EXPECT_NEAR(b.hi.z(), 3.07, 0.25);
+}
+
+TEST(mesh_shape, grid_aligned_box) {
+  // Faces exactly on grid planes put F = 0 at grid points: the F >= 0 rule must still close it.
+  const TriMesh m = mesh_shape(model::cube(10), {.resolution = 0.5});
+  expect_valid_solid(m);
+  EXPECT_NEAR(signed_volume(m), 1000.0, 0.03 * 1000.0);
+}
+
+TEST(mesh_shape, cylinder_volume) {
+  const TriMesh m = mesh_shape(model::cylinder(5, 10), {.resolution = 0.2});
+  expect_valid_solid(m);
+  EXPECT_EQ(euler_characteristic(m), 2);
+  const double exact = pi * 25 * 10;
+  EXPECT_NEAR(signed_volume(m), exact, 0.02 * exact);
+  const Box3 b = bounding_box(m);
+  EXPECT_NEAR(b.lo.z(), 0, 0.2);
+  EXPECT_NEAR(b.hi.z(), 10, 0.2);
+  EXPECT_NEAR(b.hi.x(), 5, 0.2);
+}
+
+TEST(mesh_shape, difference_has_a_hole) {
+  // A plate with a through hole: genus 1, so V - E + F = 0.
+  const model::Shape plate = model::box(20, 20, 10);
+  const model::Shape hole = model::translate(model::cylinder(5, 20), 0, 0, -10);
+  const TriMesh m = mesh_shape(plate - hole, {.resolution = 0.25});
+  expect_valid_solid(m);
+  EXPECT_EQ(euler_characteristic(m), 0);
+  const double exact = 4000 - pi * 25 * 10;
+  EXPECT_NEAR(signed_volume(m), exact, 0.02 * exact);
+}
+
+TEST(mesh_shape, torus_volume) {
+  const TriMesh m = mesh_shape(model::torus(10, 3), {.resolution = 0.25});
+  expect_valid_solid(m);
+  EXPECT_EQ(euler_characteristic(m), 0);
+  const double exact = 2 * pi * pi * 10 * 9;
+  EXPECT_NEAR(signed_volume(m), exact, 0.01 * exact);
+}
+
+TEST(mesh_shape, two_separate_parts) {
+  const model::Shape s =
+      model::translate(model::sphere(3), -6, 0, 0) | model::translate(model::sphere(3), 6, 0, 0);
+  const TriMesh m = mesh_shape(s, {.resolution = 0.2});
+  expect_valid_solid(m);
+  EXPECT_EQ(euler_characteristic(m), 4);  // two spheres
+}
+
+TEST(mesh_shape, region_cuts_the_solid) {
+  // The lower half of the region lies inside the sphere: the forced-outside layer closes the
+  // cut with a flat cap within a cell of the region's side.
+  MeshOptions o{.resolution = 0.25};
+  o.region = Box3{Vec3(-12, -12, 0), Vec3(12, 12, 12)};
+  const TriMesh m = mesh_shape(model::sphere(10), o);
+  expect_valid_solid(m);
+  EXPECT_EQ(euler_characteristic(m), 2);
+  const Box3 b = bounding_box(m);
+  EXPECT_GE(b.lo.z(), -0.25);
+  EXPECT_LE(b.lo.z(), 0.25);
+  // The cap's height: a spherical segment from z0 to the top.
+  const double z0 = b.lo.z(), r = 10;
+  const double exact = pi * (r - z0) * (r - z0) * (3 * r - (r - z0)) / 3;
+  EXPECT_NEAR(signed_volume(m), exact, 0.01 * exact);
+}
+
+TEST(mesh_shape, region_inside_the_solid_gives_its_box) {
+  MeshOptions o{.resolution = 0.5};
+  o.region = Box3{Vec3::Constant(-2), Vec3::Constant(2)};
+  const TriMesh m = mesh_shape(model::sphere(10), o);
+  expect_valid_solid(m);
+  EXPECT_EQ(euler_characteristic(m), 2);
+}
+
+TEST(mesh_shape, same_result_for_one_and_two_threads) {
+  const model::Shape s = model::torus(10, 3) - model::sphere(8);
+  const TriMesh a = mesh_shape(s, {.resolution = 0.3, .threads = 1});
+  const TriMesh b = mesh_shape(s, {.resolution = 0.3, .threads = 2});
+  ASSERT_EQ(a.triangles.size(), b.triangles.size());
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(a.vertices, b.vertices);
+}
+
+TEST(mesh_shape, progress_from_calling_thread) {
+  const std::thread::id caller = std::this_thread::get_id();
+  std::vector<double> seen;
+  bool other_thread = false;
+  MeshOptions o{.resolution = 0.2, .threads = 2};
+  o.progress = [&](double f) {
+    if (std::this_thread::get_id() != caller) other_thread = true;
+    seen.push_back(f);
+  };
+  mesh_shape(model::sphere(10), o);
+  EXPECT_FALSE(other_thread);
+  ASSERT_GE(seen.size(), 3u);
+  EXPECT_EQ(seen.front(), 0.0);
+  EXPECT_EQ(seen.back(), 1.0);
+  for (std::size_t i = 1; i < seen.size(); ++i) EXPECT_GE(seen[i], seen[i - 1]);
+}
+
+TEST(mesh_shape, cancel_before_start_throws) {
+  std::atomic<bool> cancel{true};
+  MeshOptions o{.resolution = 0.5};
+  o.cancel = &cancel;
+  try {
+    mesh_shape(model::sphere(10), o);
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::Cancelled);
+  }
+}
+
+TEST(mesh_shape, cancel_while_running_throws) {
+  for (int threads : {1, 2}) {
+    std::atomic<bool> cancel{false};
+    MeshOptions o{.resolution = 0.05, .threads = threads};
+    o.cancel = &cancel;
+    o.progress = [&](double f) {
+      if (f > 0.1) cancel = true;
+    };
+    try {
+      mesh_shape(model::sphere(10), o);
+      FAIL() << "no exception with " << threads << " threads";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::Cancelled);
+    }
+  }
+}
+
+TEST(mesh_shape, unbounded_shape_needs_a_region) {
+  try {
+    mesh_shape(model::half_space(Vec3::UnitZ(), 0));
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidParameter);
+    EXPECT_NE(std::string(e.what()).find("unbounded"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("region"), std::string::npos) << e.what();
+  }
+  // With a region it meshes: a slab of the region below z = 0.
+  MeshOptions o{.resolution = 0.5};
+  o.region = Box3{Vec3::Constant(-5), Vec3::Constant(5)};
+  const TriMesh m = mesh_shape(model::half_space(Vec3::UnitZ(), 0), o);
+  expect_valid_solid(m);
+}
+
+TEST(mesh_shape, no_surface_in_region_throws) {
+  MeshOptions o{.resolution = 0.5};
+  o.region = Box3{Vec3::Constant(20), Vec3::Constant(30)};
+  try {
+    mesh_shape(model::sphere(10), o);
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidParameter);
+    EXPECT_NE(std::string(e.what()).find("no surface"), std::string::npos) << e.what();
+  }
+}
+
+TEST(mesh_shape, nan_field_throws) {
+  using namespace model::vars;
+  // log of a negative number is NaN: half of this region is undefined.
+  const model::Shape s =
+      model::implicit(model::log(x) + y * y + z * z - 1, Box3{Vec3::Constant(-3), Vec3::Constant(3)});
+  try {
+    mesh_shape(s, {.resolution = 0.25});
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::Evaluation);
+    EXPECT_NE(std::string(e.what()).find("NaN"), std::string::npos) << e.what();
+  }
+}
+
+TEST(mesh_shape, memory_limit_refuses_and_suggests) {
+  MeshOptions o{.resolution = 0.02};
+  o.memory_limit = std::size_t(16) << 20;
+  double suggested = 0;
+  try {
+    mesh_shape(model::sphere(10), o);
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(e.code(), ErrorCode::InvalidParameter);
+    EXPECT_NE(msg.find("MB"), std::string::npos) << msg;
+    const std::size_t at = msg.find("resolution >= ");
+    ASSERT_NE(at, std::string::npos) << msg;
+    suggested = std::stod(msg.substr(at + 14));
+  }
+  // The suggestion really fits.
+  EXPECT_GT(suggested, 0.02);
+  o.resolution = suggested;
+  EXPECT_NO_THROW(mesh_shape(model::sphere(10), o));
+}
+
+TEST(mesh_shape, bad_options_throw) {
+  EXPECT_THROW(mesh_shape(model::sphere(1), {.resolution = std::nan("")}), Error);
+  EXPECT_THROW(mesh_shape(model::sphere(1), {.threads = -1}), Error);
+  MeshOptions o;
+  o.region = Box3{Vec3(0, 0, 0), Vec3(1, 1, 0)};  // flat
+  EXPECT_THROW(mesh_shape(model::sphere(1), o), Error);
+}
+
+TEST(mesh_shape, default_resolution_is_a_hundredth) {
+  // Bounds 20 mm: cells of 0.2 mm give about 4πr²/h² · 1.5 surface cells' worth of triangles.
+  const TriMesh m = mesh_shape(model::sphere(10));
+  expect_valid_solid(m);
+  const TriMesh fine = mesh_shape(model::sphere(10), {.resolution = 0.2});
+  EXPECT_EQ(m.triangles.size(), fine.triangles.size());
+}
+
+}  // namespace
+}  // namespace frep::mesh
