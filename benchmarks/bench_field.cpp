@@ -52,7 +52,8 @@ void interval(benchmark::State& state, const char* name) {
   const Vec3 cell = b.size() / 16;
   std::size_t i = 0;
   for (auto _ : state) {
-    const Vec3 lo = b.lo + cell.cwiseProduct(Vec3(double(i % 16), double(i / 16 % 16), double(i / 256 % 16)));
+    const Vec3 lo =
+        b.lo + cell.cwiseProduct(Vec3(double(i % 16), double(i / 16 % 16), double(i / 256 % 16)));
     benchmark::DoNotOptimize(ev.eval({lo, lo + cell}));
     ++i;
   }

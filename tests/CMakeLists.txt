@@ -7,6 +7,8 @@ function(frep_add_test_binary name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE frep GTest::gtest GTest::gtest_main)
   frep_target_defaults(${name})
+  # GCC 12 reports false maybe-uninitialized warnings inside Eigen's SVD, which the tests use.
+  target_compile_options(${name} PRIVATE -Wno-maybe-uninitialized)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "FREP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()

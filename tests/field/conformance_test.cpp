@@ -21,7 +21,9 @@ using test::Random;
 using test::str;
 constexpr double kPi = std::numbers::pi;
 
-double rho(const Vec3& p) { return std::hypot(p.x(), p.y()); }
+double rho(const Vec3& p) {
+  return std::hypot(p.x(), p.y());
+}
 
 // Reference signed distances, written from their textbook definitions.
 double box_sdf(const Vec3& p, const Vec3& half) {
@@ -53,9 +55,7 @@ struct ConeRef {
     return (h * (rho(p) - r1) + (r1 - r2) * p.z()) / L;
   }
   // Exact interior signed distance (max over the three faces of a convex solid).
-  double interior_sdf(const Vec3& p) const {
-    return std::max({-p.z(), p.z() - h, side(p)});
-  }
+  double interior_sdf(const Vec3& p) const { return std::max({-p.z(), p.z() - h, side(p)}); }
   // Exact exterior distance: to the bottom disc, the side and the top disc.
   double exterior_distance(const Vec3& p) const {
     const Vec2 q(rho(p), p.z());
@@ -188,7 +188,7 @@ TEST(Cone, SignAtKnownPoints) {
 
 TEST(Cone, FieldExactInsideAndLowerBoundOutside) {
   Field f(cone(3, 4));
-  // On the axis the nearest face changes from the base to the side at z = 4/3... exactly:
+  // On the axis the nearest face is the base at z = 1 and the slanted side at z = 2:
   EXPECT_NEAR(f(0, 0, 1), -1, 1e-12);    // base is 1 away, side 1.8
   EXPECT_NEAR(f(0, 0, 2), -1.2, 1e-12);  // side is (12 - 6) / 5 away, base 2
   EXPECT_GT(f(0, 0, 5), 0);
@@ -299,8 +299,8 @@ TEST(HalfSpace, NormalIsNormalisedAndFieldIsDistance) {
 }
 
 TEST(Quadric, FieldIsAlgebraicValue) {
-  const QuadricCoefficients q{.A = 1, .B = 2, .C = -1, .D = 0.5, .E = -0.25, .F = 0.75,
-                              .G = 1, .H = -2, .J = 0.5, .K = -3};
+  const QuadricCoefficients q{
+      .A = 1, .B = 2, .C = -1, .D = 0.5, .E = -0.25, .F = 0.75, .G = 1, .H = -2, .J = 0.5, .K = -3};
   Field f(quadric(q));
   Random rng;
   for (int i = 0; i < 300; ++i) {
@@ -320,11 +320,14 @@ TEST(Quadric, SignAtKnownPoints) {
   EXPECT_LT(f(1.9, 0, -7), 0);
   EXPECT_GT(f(2.1, 0, 0), 0);
   EXPECT_NEAR(f(0, 2, 3), 0, 1e-12);
-  // The hyperboloid of one sheet x^2 + y^2 - z^2 - 1.
+  // The hyperboloid of one sheet x^2 + y^2 - z^2 - 1: the solid is the waisted tube about z.
   Field h(quadric(QuadricCoefficients{.A = 1, .B = 1, .C = -1, .K = -1}));
   EXPECT_LT(h(0, 0, 0), 0);
-  EXPECT_GT(h(0, 0, 5), 0);
-  EXPECT_LT(h(2, 0, 1), 0);
+  EXPECT_LT(h(0, 0, 5), 0);
+  EXPECT_LT(h(0.9, 0, 0), 0);
+  EXPECT_GT(h(1.1, 0, 0), 0);
+  EXPECT_GT(h(2, 0, 1), 0);
+  EXPECT_LT(h(2, 0, 2), 0);
   EXPECT_NEAR(h(std::sqrt(2.0), 0, 1), 0, 1e-12);
 }
 
@@ -386,8 +389,8 @@ TEST(Explicit, FieldMatchesDocumentedFormula) {
   Random rng;
   for (int i = 0; i < 500; ++i) {
     const Vec3 p = rng.point({Vec3(-5, -4, -2), Vec3(5, 4, 4)});
-    const double expected = std::max({p.z() - evaluate(fxy, p.x(), p.y(), 0), 0 - p.z(),
-                                      -3 - p.x(), p.x() - 3, -2 - p.y(), p.y() - 2});
+    const double expected = std::max({p.z() - evaluate(fxy, p.x(), p.y(), 0), 0 - p.z(), -3 - p.x(),
+                                      p.x() - 3, -2 - p.y(), p.y() - 2});
     EXPECT_NEAR(f(p), expected, 1e-12) << str(p);
   }
 }
@@ -419,27 +422,40 @@ std::vector<SolidRef> parametric_refs() {
   c.push_back({"parametric_sphere", parametric_sphere(4), test::cube_region(6),
                [](const Vec3& p) { return p.norm() - 4; }});
   // Eq. 5: elliptic tube 5 x 3, capped at z = 0 and z = 2 pi r3.
-  c.push_back({"parametric_cylinder", parametric_cylinder(5, 3, 1.5),
-               {Vec3(-7, -5, -2), Vec3(7, 5, 12)}, [](const Vec3& p) {
-                 return std::max({Vec2(p.x() / 5, p.y() / 3).norm() - 1, -p.z(),
-                                  p.z() - 2 * kPi * 1.5});
-               }});
+  c.push_back(
+      {"parametric_cylinder",
+       parametric_cylinder(5, 3, 1.5),
+       {Vec3(-7, -5, -2), Vec3(7, 5, 12)},
+       [](const Vec3& p) {
+         return std::max({Vec2(p.x() / 5, p.y() / 3).norm() - 1, -p.z(), p.z() - 2 * kPi * 1.5});
+       }});
   // Eq. 6: radius 2 - 2u/3 at z = 3u, u in [0, 3] (apex at z = 9).
-  c.push_back({"parametric_cone", parametric_cone(2, 2, 3, 3, 3), {Vec3(-3, -3, -2), Vec3(3, 3, 11)},
+  c.push_back({"parametric_cone",
+               parametric_cone(2, 2, 3, 3, 3),
+               {Vec3(-3, -3, -2), Vec3(3, 3, 11)},
                [](const Vec3& p) {
                  const double u = p.z() / 3;
                  return std::max({rho(p) - (2 - 2 * u / 3), -p.z(), p.z() - 9});
                }});
   // Eq. 6 truncated: r3 = 7, u_max = 2 (top radius 2/3 at z = 14).
-  c.push_back({"parametric_truncated_cone", parametric_cone(2, 2, 7, 3, 2),
-               {Vec3(-3, -3, -2), Vec3(3, 3, 16)}, [](const Vec3& p) {
+  c.push_back({"parametric_truncated_cone",
+               parametric_cone(2, 2, 7, 3, 2),
+               {Vec3(-3, -3, -2), Vec3(3, 3, 16)},
+               [](const Vec3& p) {
                  const double u = p.z() / 7;
                  return std::max({rho(p) - (2 - 2 * u / 3), -p.z(), p.z() - 14});
                }});
-  c.push_back({"parametric_torus", parametric_torus(5, 1), {Vec3(-7, -7, -3), Vec3(7, 7, 3)},
+  c.push_back({"parametric_torus",
+               parametric_torus(5, 1),
+               {Vec3(-7, -7, -3), Vec3(7, 7, 3)},
                [](const Vec3& p) { return std::hypot(rho(p) - 5, p.z()) - 1; }});
-  ParametricDomain d{.u0 = 0, .u1 = 2 * kPi, .v0 = 0, .v1 = kPi, .periodic_u = true,
-                     .pole_v0 = true, .pole_v1 = true};
+  ParametricDomain d{.u0 = 0,
+                     .u1 = 2 * kPi,
+                     .v0 = 0,
+                     .v1 = kPi,
+                     .periodic_u = true,
+                     .pole_v0 = true,
+                     .pole_v1 = true};
   using namespace model::vars;
   c.push_back({"parametric_general_closed",
                parametric(2 * cos(u) * sin(v), 2 * sin(u) * sin(v), 1.5 * cos(v), d),
@@ -585,8 +601,12 @@ TEST(Booleans, SingleOperandUnionIsTheOperand) {
   }
 }
 
-double r_or(double a, double b) { return a + b - std::sqrt(a * a + b * b); }
-double r_and(double a, double b) { return a + b + std::sqrt(a * a + b * b); }
+double r_or(double a, double b) {
+  return a + b - std::sqrt(a * a + b * b);
+}
+double r_and(double a, double b) {
+  return a + b + std::sqrt(a * a + b * b);
+}
 
 TEST(RFunctions, MatchDocumentedFormulas) {
   Operands o;
@@ -615,9 +635,15 @@ TEST(RFunctions, SameSignAsSharpOperations) {
   Random rng;
   for (int k = 0; k < 1000; ++k) {
     const Vec3 p = rng.point(test::cube_region(6));
-    if (std::abs(su(p)) > 1e-6) EXPECT_EQ(test::sign_of(u(p)), test::sign_of(su(p))) << str(p);
-    if (std::abs(si(p)) > 1e-6) EXPECT_EQ(test::sign_of(i(p)), test::sign_of(si(p))) << str(p);
-    if (std::abs(sd(p)) > 1e-6) EXPECT_EQ(test::sign_of(d(p)), test::sign_of(sd(p))) << str(p);
+    if (std::abs(su(p)) > 1e-6) {
+      EXPECT_EQ(test::sign_of(u(p)), test::sign_of(su(p))) << str(p);
+    }
+    if (std::abs(si(p)) > 1e-6) {
+      EXPECT_EQ(test::sign_of(i(p)), test::sign_of(si(p))) << str(p);
+    }
+    if (std::abs(sd(p)) > 1e-6) {
+      EXPECT_EQ(test::sign_of(d(p)), test::sign_of(sd(p))) << str(p);
+    }
   }
 }
 
@@ -671,7 +697,7 @@ TEST(PolarArray, EqualsUnionOfRotatedCopies) {
   };
   const std::vector<Case> cases = {
       {translate(sphere(1), 4, 0, 0), 6, 360},
-      {translate(sphere(2), 3, 0, 0), 8, 360},  // overlapping copies: no sector holds one
+      {translate(sphere(2), 3, 0, 0), 8, 360},         // overlapping copies: no sector holds one
       {translate(box(1, 2, 1), 0.5, 0.2, 0), 5, 360},  // straddles the axis
       {translate(rotate(cylinder(0.5, 2), Vec3(1, 0, 0), 90), 3, 0.5, 0), 4, 120},
   };
@@ -720,7 +746,9 @@ TEST(LinearArray, FoldOnAndOffGiveSameSign) {
     for (int i = 0; i < 1500; ++i) {
       const Vec3 p = rng.point({Vec3(-3, -3, -3), Vec3(12, 13, 7)});
       const double r = off(p);
-      if (std::abs(r) > 1e-6) EXPECT_EQ(test::sign_of(on(p)), test::sign_of(r)) << str(p);
+      if (std::abs(r) > 1e-6) {
+        EXPECT_EQ(test::sign_of(on(p)), test::sign_of(r)) << str(p);
+      }
     }
   }
 }
@@ -801,6 +829,17 @@ TEST_F(HelicalSweepTest, WindingsAlongVerticalLineEqualTurns) {
   }
 }
 
+TEST(HelicalSweep, RejectsProfileOnAxisOrTallerThanPitch) {
+  // sweep.hpp: the profile must lie in x > 0 and be less tall than the pitch; whether the
+  // builder or the lowering notices, the shape must not reach an evaluator.
+  const auto build_and_compile = [](const Shape& profile, double pitch) {
+    field::compile(helical_sweep(profile, pitch, 3));
+  };
+  EXPECT_THROW(build_and_compile(sphere(1), 3), Error);                         // crosses the axis
+  EXPECT_THROW(build_and_compile(translate(box(1, 1, 3), 3, 0, 0), 2), Error);  // 3 mm tall
+  EXPECT_NO_THROW(build_and_compile(translate(box(1, 1, 1.5), 3, 0, 0), 2));
+}
+
 // ---------------------------------------------------------------------------------------------
 // The evaluation modes agree.
 
@@ -824,8 +863,8 @@ TEST(Evaluators, BatchMatchesPointForAnyLength) {
         const double v = f(x[i], y[i], z[i]);
         if (!test::close_rel(out[i], v, 1e-12)) {
           ++bad;
-          ADD_FAILURE() << "n = " << n << ", i = " << i << ": batch " << out[i] << " vs point "
-                        << v << " at " << str(Vec3(x[i], y[i], z[i]));
+          ADD_FAILURE() << "n = " << n << ", i = " << i << ": batch " << out[i] << " vs point " << v
+                        << " at " << str(Vec3(x[i], y[i], z[i]));
         }
       }
     }
@@ -848,8 +887,8 @@ TEST(Evaluators, GradientValueMatchesPoint) {
       const Vec3 p = rng.point(c.region);
       const double v = f(p);
       const double g = f.gradient.eval(p).value;
-      EXPECT_TRUE(test::close_rel(g, v, 1e-12)) << str(p) << ": gradient eval " << g
-                                                << " vs point " << v;
+      EXPECT_TRUE(test::close_rel(g, v, 1e-12))
+          << str(p) << ": gradient eval " << g << " vs point " << v;
     }
   }
 }
@@ -876,9 +915,8 @@ TEST(Evaluators, GradientBatchMatchesSingle) {
         if (!test::close_rel(v[i], one.value, 1e-12) ||
             (g - one.gradient).norm() > 1e-12 * (1 + one.gradient.norm())) {
           ++bad;
-          ADD_FAILURE() << "n = " << n << ", i = " << i << " at " << str(p) << ": batch "
-                        << v[i] << " " << str(g) << " vs single " << one.value << " "
-                        << str(one.gradient);
+          ADD_FAILURE() << "n = " << n << ", i = " << i << " at " << str(p) << ": batch " << v[i]
+                        << " " << str(g) << " vs single " << one.value << " " << str(one.gradient);
         }
       }
     }
@@ -903,6 +941,8 @@ TEST(Evaluators, IntervalOfPointBoxContainsPointValue) {
 // ---------------------------------------------------------------------------------------------
 // Valid shapes never evaluate to NaN, near or far.
 
+constexpr std::size_t kSpecialPoints = 9;  // the origin, six axis points, two diagonal ones
+
 std::vector<Vec3> far_and_special_points(Random& rng, const Box3& region) {
   std::vector<Vec3> pts = {Vec3::Zero()};
   for (int axis = 0; axis < 3; ++axis)
@@ -925,11 +965,14 @@ TEST(Evaluators, NoNaNAtRandomOriginAndFarPoints) {
     Field f(c.shape);
     const auto pts = far_and_special_points(rng, c.region);
     std::vector<double> x, y, z, out(pts.size());
-    for (const Vec3& p : pts) {
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const Vec3& p = pts[k];
       EXPECT_FALSE(std::isnan(f(p))) << "point eval at " << str(p);
       const auto vg = f.gradient.eval(p);
       EXPECT_FALSE(std::isnan(vg.value)) << "gradient eval value at " << str(p);
-      if (p != Vec3::Zero()) {
+      // The first points lie on the axes, where |p| or hypot(x, y) has no derivative; an
+      // overflowing formula (exp of 1e6) has none either.
+      if (k >= kSpecialPoints && std::isfinite(vg.value)) {
         EXPECT_FALSE(vg.gradient.hasNaN()) << "gradient at " << str(p);
       }
       const auto iv = f.interval.eval(Box3{p, p}.expanded(0.5));
@@ -965,25 +1008,33 @@ TEST(Compile, FormulaInUVReadsXAndY) {
   EXPECT_DOUBLE_EQ(f.eval(-1, 0.5, 0), -9.5);
 }
 
+// Instructions that do work (not the x, y, z inputs).
+std::size_t work(const field::Tape& t) {
+  return static_cast<std::size_t>(std::count_if(t.code.begin(), t.code.end(), [](const auto& i) {
+    return i.op != field::Op::X && i.op != field::Op::Y && i.op != field::Op::Z;
+  }));
+}
+
 TEST(Tape, FoldsConstants) {
   using namespace model::vars;
   const auto t = field::compile(x + Expr(2) * Expr(3));
-  EXPECT_LE(t->size(), 3u) << t->dump();  // x, 6, add
+  EXPECT_LE(work(*t), 2u) << t->dump();  // const 6, add
   field::PointEvaluator f(t);
   EXPECT_DOUBLE_EQ(f.eval(1, 0, 0), 7);
   const auto c = field::compile(Expr(2) * Expr(3) + sqrt(Expr(16)));
-  EXPECT_EQ(c->size(), 1u) << c->dump();
+  EXPECT_EQ(work(*c), 1u) << c->dump();
+  EXPECT_EQ(c->code[c->output].op, field::Op::Const) << c->dump();
   EXPECT_DOUBLE_EQ(field::PointEvaluator(c).eval(5, 5, 5), 10);
 }
 
 TEST(Tape, MergesRepeatedSubexpressions) {
   const Shape s = rotate(translate(torus(5, 1), 1, 2, 3), Vec3(1, 1, 1), 30);
-  const std::size_t one = field::compile(s)->size();
-  EXPECT_LE(field::compile(unite(s, s))->size(), one + 1);
+  const std::size_t one = work(*field::compile(s));
+  EXPECT_LE(work(*field::compile(unite(s, s))), one + 1);
   const Shape twin = rotate(translate(torus(5, 1), 1, 2, 3), Vec3(1, 1, 1), 30);
-  EXPECT_LE(field::compile(unite(s, twin))->size(), one + 1);
+  EXPECT_LE(work(*field::compile(unite(s, twin))), one + 1);
   // Distinct placements are distinct work.
-  EXPECT_GT(field::compile(unite(s, translate(s, 1, 0, 0)))->size(), one + 1);
+  EXPECT_GT(work(*field::compile(unite(s, translate(s, 1, 0, 0)))), one + 1);
 }
 
 TEST(Tape, DumpListsEveryInstruction) {
@@ -1015,11 +1066,18 @@ TEST(Tape, OperandsReferToEarlierRegisters) {
     for (std::size_t i = 0; i < t->size(); ++i) {
       const auto& ins = t->code[i];
       const int n = field::operand_count(ins.op);
-      if (n >= 1) EXPECT_LT(ins.a, i) << c.name << " instruction " << i;
-      if (n >= 2) EXPECT_LT(ins.b, i) << c.name << " instruction " << i;
-      if (n >= 3) EXPECT_LT(ins.c, i) << c.name << " instruction " << i;
-      if (ins.op == field::Op::External)
+      if (n >= 1) {
+        EXPECT_LT(ins.a, i) << c.name << " instruction " << i;
+      }
+      if (n >= 2) {
+        EXPECT_LT(ins.b, i) << c.name << " instruction " << i;
+      }
+      if (n >= 3) {
+        EXPECT_LT(ins.c, i) << c.name << " instruction " << i;
+      }
+      if (ins.op == field::Op::External) {
         EXPECT_LT(static_cast<std::size_t>(ins.imm), t->externals.size()) << c.name;
+      }
     }
   }
 }

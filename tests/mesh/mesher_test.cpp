@@ -16,6 +16,15 @@
 namespace frep::mesh {
 namespace {
 
+// Options by assignment: MeshOptions has a member without an in-class initializer
+// (progress), and designated initializers would then trip -Wmissing-field-initializers.
+MeshOptions at(double resolution, int threads = 0) {
+  MeshOptions o;
+  o.resolution = resolution;
+  o.threads = threads;
+  return o;
+}
+
 using std::numbers::pi;
 
 // The checks every mesh of a solid must pass: closed, one orientation, no slivers, and an
@@ -41,23 +50,77 @@ double max_radial_error(const TriMesh& m, double r) {
   return worst;
 }
 
+// A unit right tetrahedron, counter-clockwise seen from outside.
+TriMesh tetrahedron() {
+  TriMesh m;
+  m.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  return m;
+}
+
+TEST(tri_mesh, measures) {
+  TriMesh m = tetrahedron();
+  m.vertices.push_back(Vec3(50, 50, 50));  // unused: not part of the box
+  EXPECT_NEAR(signed_volume(m), 1.0 / 6.0, 1e-15);
+  EXPECT_NEAR(surface_area(m), 1.5 + std::sqrt(3.0) / 2, 1e-15);
+  EXPECT_EQ(bounding_box(m).lo, Vec3(0, 0, 0));
+  EXPECT_EQ(bounding_box(m).hi, Vec3(1, 1, 1));
+  for (Triangle& t : m.triangles) std::swap(t[1], t[2]);
+  EXPECT_NEAR(signed_volume(m), -1.0 / 6.0, 1e-15);
+  // Far from the origin the volume keeps its digits.
+  TriMesh far = tetrahedron();
+  for (Vec3& v : far.vertices) v += Vec3(1e6, -2e6, 3e6);
+  EXPECT_NEAR(signed_volume(far), 1.0 / 6.0, 1e-9);
+}
+
+TEST(check_topology, finds_each_defect) {
+  const TopologyReport ok = check_topology(tetrahedron());
+  EXPECT_TRUE(ok.closed());
+  EXPECT_TRUE(ok.oriented());
+  EXPECT_EQ(ok.degenerate_triangles, 0u);
+
+  TriMesh open = tetrahedron();
+  open.triangles.pop_back();
+  EXPECT_EQ(check_topology(open).boundary_edges, 3u);
+  EXPECT_FALSE(check_topology(open).closed());
+
+  TriMesh flipped = tetrahedron();
+  std::swap(flipped.triangles[3][1], flipped.triangles[3][2]);
+  const TopologyReport f = check_topology(flipped);
+  EXPECT_TRUE(f.closed());
+  EXPECT_EQ(f.misoriented_edges, 3u);
+  EXPECT_FALSE(f.oriented());
+
+  TriMesh fin = tetrahedron();
+  fin.vertices.push_back(Vec3(1, 1, -1));
+  fin.triangles.push_back({0, 1, 4});  // a third triangle on edge 0-1
+  EXPECT_EQ(check_topology(fin).nonmanifold_edges, 1u);
+  EXPECT_EQ(check_topology(fin).boundary_edges, 2u);
+
+  TriMesh bad = tetrahedron();
+  bad.vertices.push_back(Vec3(2, 0, 0));  // on the line through 0 and 1
+  bad.triangles.push_back({0, 1, 4});     // zero area
+  bad.triangles.push_back({2, 2, 3});     // repeated index
+  EXPECT_EQ(check_topology(bad).degenerate_triangles, 2u);
+}
+
 TEST(mesh_shape, sphere_volume) {
-  const TriMesh m = mesh_shape(model::sphere(10), {.resolution = 0.5});
+  const TriMesh m = mesh_shape(model::sphere(10), at(0.5));
   expect_valid_solid(m);
   EXPECT_EQ(euler_characteristic(m), 2);
   const double exact = 4.0 / 3.0 * pi * 1000;
   EXPECT_NEAR(signed_volume(m), exact, 0.01 * exact);
   EXPECT_NEAR(surface_area(m), 4 * pi * 100, 0.01 * 4 * pi * 100);
-  // Crossings are solved on the real field, so the error is set by the 1e-3 clamp at edge
-  // ends (1e-3 of a diagonal of 0.87 mm), not by the resolution.
-  EXPECT_LT(max_radial_error(m, 10), 1e-3);
+  // Crossings are solved on the real field, so the error is set by the clamp that keeps them
+  // 1e-3 of an edge (at most a diagonal, 0.87 mm) from grid points lying on the sphere.
+  EXPECT_LT(max_radial_error(m, 10), 1e-3 * std::sqrt(3.0) * 0.5 + 1e-9);
   const Box3 box = bounding_box(m);
   EXPECT_NEAR(box.lo.x(), -10, 0.05);
   EXPECT_NEAR(box.hi.z(), 10, 0.05);
 }
 
 TEST(mesh_shape, sphere_normals_point_outward) {
-  const TriMesh m = mesh_shape(model::sphere(10), {.resolution = 1.0});
+  const TriMesh m = mesh_shape(model::sphere(10), at(1.0));
   std::size_t inward = 0;
   for (const Triangle& t : m.triangles) {
     const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
@@ -69,8 +132,8 @@ TEST(mesh_shape, sphere_normals_point_outward) {
 TEST(mesh_shape, box_volume_and_faces) {
   // Off the grid, so faces fall between grid planes; corners and edges are bevelled by about a
   // cell, which the tolerance allows for.
-  const TriMesh m = mesh_shape(model::translate(model::box(20, 10, 6), 0.13, -0.21, 0.07),
-                               {.resolution = 0.25});
+  const TriMesh m =
+      mesh_shape(model::translate(model::box(20, 10, 6), 0.13, -0.21, 0.07), at(0.25));
   expect_valid_solid(m);
   EXPECT_EQ(euler_characteristic(m), 2);
   EXPECT_NEAR(signed_volume(m), 1200.0, 0.02 * 1200.0);
@@ -83,13 +146,13 @@ TEST(mesh_shape, box_volume_and_faces) {
 
 TEST(mesh_shape, grid_aligned_box) {
   // Faces exactly on grid planes put F = 0 at grid points: the F >= 0 rule must still close it.
-  const TriMesh m = mesh_shape(model::cube(10), {.resolution = 0.5});
+  const TriMesh m = mesh_shape(model::cube(10), at(0.5));
   expect_valid_solid(m);
   EXPECT_NEAR(signed_volume(m), 1000.0, 0.03 * 1000.0);
 }
 
 TEST(mesh_shape, cylinder_volume) {
-  const TriMesh m = mesh_shape(model::cylinder(5, 10), {.resolution = 0.2});
+  const TriMesh m = mesh_shape(model::cylinder(5, 10), at(0.2));
   expect_valid_solid(m);
   EXPECT_EQ(euler_characteristic(m), 2);
   const double exact = pi * 25 * 10;
@@ -104,7 +167,7 @@ TEST(mesh_shape, difference_has_a_hole) {
   // A plate with a through hole: genus 1, so V - E + F = 0.
   const model::Shape plate = model::box(20, 20, 10);
   const model::Shape hole = model::translate(model::cylinder(5, 20), 0, 0, -10);
-  const TriMesh m = mesh_shape(plate - hole, {.resolution = 0.25});
+  const TriMesh m = mesh_shape(plate - hole, at(0.25));
   expect_valid_solid(m);
   EXPECT_EQ(euler_characteristic(m), 0);
   const double exact = 4000 - pi * 25 * 10;
@@ -112,7 +175,7 @@ TEST(mesh_shape, difference_has_a_hole) {
 }
 
 TEST(mesh_shape, torus_volume) {
-  const TriMesh m = mesh_shape(model::torus(10, 3), {.resolution = 0.25});
+  const TriMesh m = mesh_shape(model::torus(10, 3), at(0.25));
   expect_valid_solid(m);
   EXPECT_EQ(euler_characteristic(m), 0);
   const double exact = 2 * pi * pi * 10 * 9;
@@ -122,40 +185,55 @@ TEST(mesh_shape, torus_volume) {
 TEST(mesh_shape, two_separate_parts) {
   const model::Shape s =
       model::translate(model::sphere(3), -6, 0, 0) | model::translate(model::sphere(3), 6, 0, 0);
-  const TriMesh m = mesh_shape(s, {.resolution = 0.2});
+  const TriMesh m = mesh_shape(s, at(0.2));
   expect_valid_solid(m);
   EXPECT_EQ(euler_characteristic(m), 4);  // two spheres
 }
 
 TEST(mesh_shape, region_cuts_the_solid) {
-  // The lower half of the region lies inside the sphere: the forced-outside layer closes the
-  // cut with a flat cap within a cell of the region's side.
-  MeshOptions o{.resolution = 0.25};
+  // The region's lower face cuts the sphere: the forced-outside layer closes the cut with a
+  // flat cap on that face.
+  MeshOptions o = at(0.25);
   o.region = Box3{Vec3(-12, -12, 0), Vec3(12, 12, 12)};
   const TriMesh m = mesh_shape(model::sphere(10), o);
   expect_valid_solid(m);
   EXPECT_EQ(euler_characteristic(m), 2);
+  // Cut on the region's face, the rim included: a hemisphere.
   const Box3 b = bounding_box(m);
-  EXPECT_GE(b.lo.z(), -0.25);
-  EXPECT_LE(b.lo.z(), 0.25);
-  // The cap's height: a spherical segment from z0 to the top.
-  const double z0 = b.lo.z(), r = 10;
-  const double exact = pi * (r - z0) * (r - z0) * (3 * r - (r - z0)) / 3;
-  EXPECT_NEAR(signed_volume(m), exact, 0.01 * exact);
+  EXPECT_NEAR(b.lo.z(), 0, 1e-9);
+  EXPECT_NEAR(b.lo.x(), -10, 0.01);
+  const double exact = 2.0 / 3.0 * pi * 1000;
+  EXPECT_NEAR(signed_volume(m), exact, 0.005 * exact);
+}
+
+TEST(mesh_shape, solid_beyond_its_bounds_is_still_closed) {
+  using namespace model::vars;
+  // A sphere of radius 2 declared to fit in [-1, 1]³: wrong bounds, cut but still closed.
+  const model::Shape s =
+      model::implicit(x * x + y * y + z * z - 4, Box3{Vec3::Constant(-1), Vec3::Constant(1)});
+  const TriMesh m = mesh_shape(s, at(0.1));
+  expect_valid_solid(m);
+  EXPECT_EQ(euler_characteristic(m), 2);
+  EXPECT_LT(bounding_box(m).hi.x(), 1.3);
 }
 
 TEST(mesh_shape, region_inside_the_solid_gives_its_box) {
-  MeshOptions o{.resolution = 0.5};
+  MeshOptions o = at(0.5);
   o.region = Box3{Vec3::Constant(-2), Vec3::Constant(2)};
   const TriMesh m = mesh_shape(model::sphere(10), o);
   expect_valid_solid(m);
   EXPECT_EQ(euler_characteristic(m), 2);
+  // Faces on the region's faces; its edges are bevelled by at most half a cell.
+  EXPECT_LE(signed_volume(m), 64.0);
+  EXPECT_GE(signed_volume(m), 64.0 - 12 * 4 * 0.25 * 0.25 / 2);
+  EXPECT_NEAR(bounding_box(m).lo.x(), -2, 1e-12);
+  EXPECT_NEAR(bounding_box(m).hi.z(), 2, 1e-12);
 }
 
 TEST(mesh_shape, same_result_for_one_and_two_threads) {
   const model::Shape s = model::torus(10, 3) - model::sphere(8);
-  const TriMesh a = mesh_shape(s, {.resolution = 0.3, .threads = 1});
-  const TriMesh b = mesh_shape(s, {.resolution = 0.3, .threads = 2});
+  const TriMesh a = mesh_shape(s, at(0.3, 1));
+  const TriMesh b = mesh_shape(s, at(0.3, 2));
   ASSERT_EQ(a.triangles.size(), b.triangles.size());
   ASSERT_EQ(a.vertices.size(), b.vertices.size());
   EXPECT_EQ(a.triangles, b.triangles);
@@ -166,7 +244,7 @@ TEST(mesh_shape, progress_from_calling_thread) {
   const std::thread::id caller = std::this_thread::get_id();
   std::vector<double> seen;
   bool other_thread = false;
-  MeshOptions o{.resolution = 0.2, .threads = 2};
+  MeshOptions o = at(0.2, 2);
   o.progress = [&](double f) {
     if (std::this_thread::get_id() != caller) other_thread = true;
     seen.push_back(f);
@@ -181,7 +259,7 @@ TEST(mesh_shape, progress_from_calling_thread) {
 
 TEST(mesh_shape, cancel_before_start_throws) {
   std::atomic<bool> cancel{true};
-  MeshOptions o{.resolution = 0.5};
+  MeshOptions o = at(0.5);
   o.cancel = &cancel;
   try {
     mesh_shape(model::sphere(10), o);
@@ -194,7 +272,7 @@ TEST(mesh_shape, cancel_before_start_throws) {
 TEST(mesh_shape, cancel_while_running_throws) {
   for (int threads : {1, 2}) {
     std::atomic<bool> cancel{false};
-    MeshOptions o{.resolution = 0.05, .threads = threads};
+    MeshOptions o = at(0.05, threads);
     o.cancel = &cancel;
     o.progress = [&](double f) {
       if (f > 0.1) cancel = true;
@@ -218,14 +296,14 @@ TEST(mesh_shape, unbounded_shape_needs_a_region) {
     EXPECT_NE(std::string(e.what()).find("region"), std::string::npos) << e.what();
   }
   // With a region it meshes: a slab of the region below z = 0.
-  MeshOptions o{.resolution = 0.5};
+  MeshOptions o = at(0.5);
   o.region = Box3{Vec3::Constant(-5), Vec3::Constant(5)};
   const TriMesh m = mesh_shape(model::half_space(Vec3::UnitZ(), 0), o);
   expect_valid_solid(m);
 }
 
 TEST(mesh_shape, no_surface_in_region_throws) {
-  MeshOptions o{.resolution = 0.5};
+  MeshOptions o = at(0.5);
   o.region = Box3{Vec3::Constant(20), Vec3::Constant(30)};
   try {
     mesh_shape(model::sphere(10), o);
@@ -239,10 +317,10 @@ TEST(mesh_shape, no_surface_in_region_throws) {
 TEST(mesh_shape, nan_field_throws) {
   using namespace model::vars;
   // log of a negative number is NaN: half of this region is undefined.
-  const model::Shape s =
-      model::implicit(model::log(x) + y * y + z * z - 1, Box3{Vec3::Constant(-3), Vec3::Constant(3)});
+  const model::Shape s = model::implicit(model::log(x) + y * y + z * z - 1,
+                                         Box3{Vec3::Constant(-3), Vec3::Constant(3)});
   try {
-    mesh_shape(s, {.resolution = 0.25});
+    mesh_shape(s, at(0.25));
     FAIL() << "no exception";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::Evaluation);
@@ -251,7 +329,7 @@ TEST(mesh_shape, nan_field_throws) {
 }
 
 TEST(mesh_shape, memory_limit_refuses_and_suggests) {
-  MeshOptions o{.resolution = 0.02};
+  MeshOptions o = at(0.02);
   o.memory_limit = std::size_t(16) << 20;
   double suggested = 0;
   try {
@@ -272,8 +350,8 @@ TEST(mesh_shape, memory_limit_refuses_and_suggests) {
 }
 
 TEST(mesh_shape, bad_options_throw) {
-  EXPECT_THROW(mesh_shape(model::sphere(1), {.resolution = std::nan("")}), Error);
-  EXPECT_THROW(mesh_shape(model::sphere(1), {.threads = -1}), Error);
+  EXPECT_THROW(mesh_shape(model::sphere(1), at(std::nan(""))), Error);
+  EXPECT_THROW(mesh_shape(model::sphere(1), at(0, -1)), Error);
   MeshOptions o;
   o.region = Box3{Vec3(0, 0, 0), Vec3(1, 1, 0)};  // flat
   EXPECT_THROW(mesh_shape(model::sphere(1), o), Error);
@@ -283,7 +361,7 @@ TEST(mesh_shape, default_resolution_is_a_hundredth) {
   // Bounds 20 mm: cells of 0.2 mm give about 4πr²/h² · 1.5 surface cells' worth of triangles.
   const TriMesh m = mesh_shape(model::sphere(10));
   expect_valid_solid(m);
-  const TriMesh fine = mesh_shape(model::sphere(10), {.resolution = 0.2});
+  const TriMesh fine = mesh_shape(model::sphere(10), at(0.2));
   EXPECT_EQ(m.triangles.size(), fine.triangles.size());
 }
 

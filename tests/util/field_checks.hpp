@@ -73,7 +73,9 @@ class Random {
 };
 
 /// The cube [-h, h]^3.
-inline Box3 cube_region(double h) { return {Vec3::Constant(-h), Vec3::Constant(h)}; }
+inline Box3 cube_region(double h) {
+  return {Vec3::Constant(-h), Vec3::Constant(h)};
+}
 
 /// The eight corners, the centre and `extra` random points of a (finite) box.
 inline std::vector<Vec3> sample_box(const Box3& b, Random& rng, int extra) {
@@ -89,7 +91,11 @@ inline std::vector<Vec3> sample_box(const Box3& b, Random& rng, int extra) {
 /// All four evaluators of one compiled shape, for tests that need several modes.
 struct Field {
   explicit Field(const model::Shape& s, const field::CompileOptions& options = {})
-      : tape(field::compile(s, options)), point(tape), batch(tape), interval(tape), gradient(tape) {}
+      : tape(field::compile(s, options)),
+        point(tape),
+        batch(tape),
+        interval(tape),
+        gradient(tape) {}
   explicit Field(std::shared_ptr<const field::Tape> t)
       : tape(std::move(t)), point(tape), batch(tape), interval(tape), gradient(tape) {}
 
@@ -243,7 +249,9 @@ inline bool close_rel(double a, double b, double tol) {
 }
 
 /// The sign class of v: -1, 0 or +1.
-inline int sign_of(double v) { return (v > 0) - (v < 0); }
+inline int sign_of(double v) {
+  return (v > 0) - (v < 0);
+}
 
 inline std::string str(const Vec3& p) {
   std::ostringstream s;
@@ -252,6 +260,8 @@ inline std::string str(const Vec3& p) {
   return s.str();
 }
 
-inline std::string str(const Box3& b) { return str(b.lo) + ".." + str(b.hi); }
+inline std::string str(const Box3& b) {
+  return str(b.lo) + ".." + str(b.hi);
+}
 
 }  // namespace frep::test

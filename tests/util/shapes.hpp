@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -22,8 +23,17 @@ struct CatalogueShape {
   Bounded bounded = Bounded::Yes;
 };
 
-inline Box3 region(const Vec3& lo, const Vec3& hi) { return {lo, hi}; }
-inline Box3 region(double h) { return {Vec3::Constant(-h), Vec3::Constant(h)}; }
+/// gtest prints a catalogue entry by its name.
+inline void PrintTo(const CatalogueShape& c, std::ostream* os) {
+  *os << c.name;
+}
+
+inline Box3 region(const Vec3& lo, const Vec3& hi) {
+  return {lo, hi};
+}
+inline Box3 region(double h) {
+  return {Vec3::Constant(-h), Vec3::Constant(h)};
+}
 
 /// The primitives (implicit, formula and parametric kinds).
 inline std::vector<CatalogueShape> primitive_catalogue() {
@@ -39,38 +49,43 @@ inline std::vector<CatalogueShape> primitive_catalogue() {
   c.push_back({"truncated_cone", truncated_cone(3, 1, 4), region({-5, -5, -2}, {5, 5, 6})});
   c.push_back({"torus", torus(5, 1), region({-7, -7, -3}, {7, 7, 3})});
   c.push_back({"half_space", half_space(Vec3(1, 2, 2).normalized(), 1), region(5), Bounded::No});
-  c.push_back({"quadric_hyperboloid", quadric(QuadricCoefficients{.A = 1, .B = 1, .C = -1, .K = -1}),
-               region(4), Bounded::No});
+  c.push_back({"quadric_hyperboloid",
+               quadric(QuadricCoefficients{.A = 1, .B = 1, .C = -1, .K = -1}), region(4),
+               Bounded::No});
   c.push_back({"quadric_tilted_ellipsoid",
-               quadric(QuadricCoefficients{
-                   .A = 2, .B = 3, .C = 4, .D = 0.5, .E = 0.2, .F = -0.3, .G = 1, .H = -1, .J = 0.5,
-                   .K = -10}),
+               quadric(QuadricCoefficients{.A = 2,
+                                           .B = 3,
+                                           .C = 4,
+                                           .D = 0.5,
+                                           .E = 0.2,
+                                           .F = -0.3,
+                                           .G = 1,
+                                           .H = -1,
+                                           .J = 0.5,
+                                           .K = -10}),
                region(4), Bounded::Either});
-  c.push_back({"implicit_trig", implicit(sqrt(x * x + y * y + z * z) - 3 + 0.5 * sin(2 * x) * cos(3 * y)),
-               region(5), Bounded::No});
+  c.push_back({"implicit_trig",
+               implicit(sqrt(x * x + y * y + z * z) - 3 + 0.5 * sin(2 * x) * cos(3 * y)), region(5),
+               Bounded::No});
   c.push_back({"implicit_exp_log", implicit(log(x * x + y * y + 1) + exp(0.3 * z) - 3), region(6),
                Bounded::No});
-  c.push_back({"implicit_atan2",
-               implicit(sqrt(x * x + y * y) - 2 - 0.5 * cos(3 * atan2(y, x) + z)), region(4),
-               Bounded::No});
-  c.push_back({"implicit_pow_abs",
-               implicit(pow(abs(x), 3) + pow(abs(y), 3) + pow(abs(z), 3) - 8), region(3),
-               Bounded::No});
-  c.push_back({"implicit_pow_odd", implicit(pow(x, 3) + y * y + z * z - 4), region(3),
-               Bounded::No});
+  c.push_back({"implicit_atan2", implicit(sqrt(x * x + y * y) - 2 - 0.5 * cos(3 * atan2(y, x) + z)),
+               region(4), Bounded::No});
+  c.push_back({"implicit_pow_abs", implicit(pow(abs(x), 3) + pow(abs(y), 3) + pow(abs(z), 3) - 8),
+               region(3), Bounded::No});
+  c.push_back(
+      {"implicit_pow_odd", implicit(pow(x, 3) + y * y + z * z - 4), region(3), Bounded::No});
   c.push_back({"implicit_pow_variable_exponent",
                implicit(pow(x * x + 1, 0.25 * z + 0.5) + y * y - 4), region(3), Bounded::No});
   c.push_back({"implicit_mod",
-               implicit(max(sqrt(x * x + y * y + z * z) - 4, abs(mod(x, 2) - 1) - 0.5)),
-               region(5), Bounded::No});
-  c.push_back({"implicit_floor",
-               implicit(max(sqrt(x * x + y * y + z * z) - 4, z - 0.5 * floor(x))), region(5),
+               implicit(max(sqrt(x * x + y * y + z * z) - 4, abs(mod(x, 2) - 1) - 0.5)), region(5),
                Bounded::No});
+  c.push_back({"implicit_floor", implicit(max(sqrt(x * x + y * y + z * z) - 4, z - 0.5 * floor(x))),
+               region(5), Bounded::No});
   c.push_back({"implicit_misc_ops",
                implicit(square(x) / (1 + square(y)) + atan(z) + 0.1 * tan(0.1 * x) +
                         0.2 * asin(0.05 * y) + 0.2 * acos(0.05 * z) + 0.1 * sign(x) +
-                        0.05 * round(y) + 0.05 * ceil(z) + min(x, y) * 0.1 - max(y, z) * 0.1 -
-                        2),
+                        0.05 * round(y) + 0.05 * ceil(z) + min(x, y) * 0.1 - max(y, z) * 0.1 - 2),
                region(6), Bounded::No});
   c.push_back({"implicit_with_bounds",
                implicit(x * x + y * y + z * z - 4, Box3{Vec3::Constant(-2.5), Vec3::Constant(2.5)}),
@@ -79,16 +94,23 @@ inline std::vector<CatalogueShape> primitive_catalogue() {
                region({-4, -3, -1}, {4, 3, 4})});
   c.push_back({"parametric_ellipsoid", parametric_ellipsoid(5, 3, 2), region(7)});
   c.push_back({"parametric_sphere", parametric_sphere(4), region(6)});
-  c.push_back({"parametric_cylinder", parametric_cylinder(5, 3, 1), region({-7, -5, -2}, {7, 5, 9})});
-  c.push_back({"parametric_cone", parametric_cone(2, 2, 3, 3, 3), region({-3, -3, -2}, {3, 3, 11})});
+  c.push_back(
+      {"parametric_cylinder", parametric_cylinder(5, 3, 1), region({-7, -5, -2}, {7, 5, 9})});
+  c.push_back(
+      {"parametric_cone", parametric_cone(2, 2, 3, 3, 3), region({-3, -3, -2}, {3, 3, 11})});
   c.push_back({"parametric_truncated_cone", parametric_cone(2, 2, 7, 3, 2),
                region({-3, -3, -2}, {3, 3, 16})});
   c.push_back({"parametric_torus", parametric_torus(5, 1), region({-7, -7, -3}, {7, 7, 3})});
-  c.push_back({"parametric_seashell", parametric_seashell(3, 0.3),
-               region({-5, -5, -10}, {5, 5, 3})});
+  c.push_back(
+      {"parametric_seashell", parametric_seashell(3, 0.3), region({-5, -5, -10}, {5, 5, 3})});
   {
-    ParametricDomain d{.u0 = 0, .u1 = 2 * pi, .v0 = 0, .v1 = pi, .periodic_u = true,
-                       .pole_v0 = true, .pole_v1 = true};
+    ParametricDomain d{.u0 = 0,
+                       .u1 = 2 * pi,
+                       .v0 = 0,
+                       .v1 = pi,
+                       .periodic_u = true,
+                       .pole_v0 = true,
+                       .pole_v1 = true};
     c.push_back({"parametric_general_closed",
                  parametric(2 * cos(u) * sin(v), 2 * sin(u) * sin(v), 1.5 * cos(v), d), region(3)});
   }
@@ -113,7 +135,8 @@ inline std::vector<CatalogueShape> composite_catalogue() {
   c.push_back({"super_elliptic_intersection", super_elliptic_intersection(a, b2, 0.5, 0.5, 2.5),
                region(8)});
   c.push_back({"displacement_union", displacement_union(a, b2, 0.5, 1, 1), region(8)});
-  c.push_back({"displacement_intersection", displacement_intersection(a, b2, 0.3, 1, 2), region(8)});
+  c.push_back(
+      {"displacement_intersection", displacement_intersection(a, b2, 0.3, 1, 2), region(8)});
   c.push_back({"round_union", round_union(a, b2, 1), region(8)});
   c.push_back({"round_intersection", round_intersection(a, b2, 0.5), region(8)});
   c.push_back({"round_difference", round_difference(a, b2, 0.5), region(8)});
@@ -128,7 +151,8 @@ inline std::vector<CatalogueShape> composite_catalogue() {
     m.topRightCorner<3, 1>() << 1, 2, -1;
     c.push_back({"affine", affine(cylinder(2, 3), m), region(6)});
   }
-  c.push_back({"polar_array", polar_array(translate(sphere(1), 4, 0, 0), 6), region({-6, -6, -2}, {6, 6, 2})});
+  c.push_back({"polar_array", polar_array(translate(sphere(1), 4, 0, 0), 6),
+               region({-6, -6, -2}, {6, 6, 2})});
   c.push_back({"polar_array_partial", polar_array(translate(box(1, 1, 1), 3, 0, 0), 4, 90),
                region({-5, -5, -2}, {5, 5, 2})});
   c.push_back({"linear_array", linear_array(sphere(1), 4, Vec3(3, 0, 0)),

@@ -46,19 +46,45 @@ void BatchEvaluator::eval_block(const double* x, const double* y, const double* 
       case Op::Const:
         for (std::size_t j = 0; j < n; ++j) o[j] = in.imm;
         break;
-      case Op::X: std::copy(x, x + n, o); break;
-      case Op::Y: std::copy(y, y + n, o); break;
-      case Op::Z: std::copy(z, z + n, o); break;
-      case Op::Neg: unary(o, a, n, [](double v) { return -v; }); break;
-      case Op::Abs: unary(o, a, n, [](double v) { return std::abs(v); }); break;
-      case Op::Sqrt: unary(o, a, n, [](double v) { return std::sqrt(v > 0 ? v : 0.0); }); break;
-      case Op::Square: unary(o, a, n, [](double v) { return v * v; }); break;
-      case Op::Add: binary(o, a, b, n, [](double u, double v) { return u + v; }); break;
-      case Op::Sub: binary(o, a, b, n, [](double u, double v) { return u - v; }); break;
-      case Op::Mul: binary(o, a, b, n, [](double u, double v) { return u * v; }); break;
-      case Op::Div: binary(o, a, b, n, [](double u, double v) { return u / v; }); break;
-      case Op::Min: binary(o, a, b, n, [](double u, double v) { return u < v ? u : v; }); break;
-      case Op::Max: binary(o, a, b, n, [](double u, double v) { return u > v ? u : v; }); break;
+      case Op::X:
+        std::copy(x, x + n, o);
+        break;
+      case Op::Y:
+        std::copy(y, y + n, o);
+        break;
+      case Op::Z:
+        std::copy(z, z + n, o);
+        break;
+      case Op::Neg:
+        unary(o, a, n, [](double v) { return -v; });
+        break;
+      case Op::Abs:
+        unary(o, a, n, [](double v) { return std::abs(v); });
+        break;
+      case Op::Sqrt:
+        unary(o, a, n, [](double v) { return std::sqrt(v > 0 ? v : 0.0); });
+        break;
+      case Op::Square:
+        unary(o, a, n, [](double v) { return v * v; });
+        break;
+      case Op::Add:
+        binary(o, a, b, n, [](double u, double v) { return u + v; });
+        break;
+      case Op::Sub:
+        binary(o, a, b, n, [](double u, double v) { return u - v; });
+        break;
+      case Op::Mul:
+        binary(o, a, b, n, [](double u, double v) { return u * v; });
+        break;
+      case Op::Div:
+        binary(o, a, b, n, [](double u, double v) { return u / v; });
+        break;
+      case Op::Min:
+        binary(o, a, b, n, [](double u, double v) { return u < v ? u : v; });
+        break;
+      case Op::Max:
+        binary(o, a, b, n, [](double u, double v) { return u > v ? u : v; });
+        break;
       case Op::External: {
         const ExternalField& f = *tape_->externals[std::size_t(in.imm)];
         const double* c = regs + std::size_t(in.c) * kBlock;
@@ -71,8 +97,8 @@ void BatchEvaluator::eval_block(const double* x, const double* y, const double* 
       }
     }
   }
-  std::copy(regs + std::size_t(tape_->output) * kBlock, regs + std::size_t(tape_->output) * kBlock + n,
-            out);
+  std::copy(regs + std::size_t(tape_->output) * kBlock,
+            regs + std::size_t(tape_->output) * kBlock + n, out);
 }
 
 }  // namespace frep::field

@@ -33,7 +33,9 @@ Interval formula_range(const model::Expr& f, bool uv, double x0, double x1, doub
   return out;
 }
 
-Box3 symmetric(double x, double y, double z) { return {Vec3(-x, -y, -z), Vec3(x, y, z)}; }
+Box3 symmetric(double x, double y, double z) {
+  return {Vec3(-x, -y, -z), Vec3(x, y, z)};
+}
 
 Box3 quadric_bounds(std::span<const double> q) {
   Mat3 A;
@@ -55,8 +57,10 @@ Box3 half_space_bounds(std::span<const double> p) {
   for (int axis = 0; axis < 3; ++axis) {
     const Vec3 n(p[0], p[1], p[2]);
     if (std::abs(std::abs(n[axis]) - 1) > 1e-15) continue;  // only an axis-aligned plane bounds
-    if (n[axis] > 0) out.hi[axis] = p[3];
-    else out.lo[axis] = -p[3];
+    if (n[axis] > 0)
+      out.hi[axis] = p[3];
+    else
+      out.lo[axis] = -p[3];
   }
   return out;
 }
@@ -66,12 +70,14 @@ Box3 parametric_bounds(const Shape& s) {
   const model::ParametricSurface surf = model::parametric_surface(s);
   const double t = surf.domain.thickness / 2;
   switch (s.kind()) {
-    case NodeKind::ParametricEllipsoid: return symmetric(own[0], own[1], own[2]).expanded(t);
+    case NodeKind::ParametricEllipsoid:
+      return symmetric(own[0], own[1], own[2]).expanded(t);
     case NodeKind::ParametricTorus: {
       const double R = own[0] + own[1];
       return symmetric(R, R, own[1]).expanded(t);
     }
-    default: break;
+    default:
+      break;
   }
   const auto& d = surf.domain;
   Box3 out;
@@ -99,18 +105,26 @@ Box3 bounds(const Shape& s) {
     return b;
   };
   switch (s.kind()) {
-    case NodeKind::Sphere: return symmetric(P[0], P[0], P[0]);
-    case NodeKind::Ellipsoid: return symmetric(P[0], P[1], P[2]);
-    case NodeKind::Box: return symmetric(P[0] / 2, P[1] / 2, P[2] / 2);
-    case NodeKind::Cylinder: return {Vec3(-P[0], -P[0], 0), Vec3(P[0], P[0], P[1])};
+    case NodeKind::Sphere:
+      return symmetric(P[0], P[0], P[0]);
+    case NodeKind::Ellipsoid:
+      return symmetric(P[0], P[1], P[2]);
+    case NodeKind::Box:
+      return symmetric(P[0] / 2, P[1] / 2, P[2] / 2);
+    case NodeKind::Cylinder:
+      return {Vec3(-P[0], -P[0], 0), Vec3(P[0], P[0], P[1])};
     case NodeKind::Cone: {
       const double r = std::max(P[0], P[1]);
       return {Vec3(-r, -r, 0), Vec3(r, r, P[2])};
     }
-    case NodeKind::Torus: return symmetric(P[0] + P[1], P[0] + P[1], P[1]);
-    case NodeKind::HalfSpace: return half_space_bounds(P);
-    case NodeKind::Quadric: return quadric_bounds(P);
-    case NodeKind::Implicit: return s.node().user_bounds;
+    case NodeKind::Torus:
+      return symmetric(P[0] + P[1], P[0] + P[1], P[1]);
+    case NodeKind::HalfSpace:
+      return half_space_bounds(P);
+    case NodeKind::Quadric:
+      return quadric_bounds(P);
+    case NodeKind::Implicit:
+      return s.node().user_bounds;
     case NodeKind::Explicit: {
       const Interval f = formula_range(s.exprs()[0], false, P[0], P[1], P[2], P[3]);
       if (!(f.hi >= P[4])) return Box3::empty();
@@ -121,20 +135,26 @@ Box3 bounds(const Shape& s) {
     case NodeKind::ParametricCylinder:
     case NodeKind::ParametricCone:
     case NodeKind::ParametricTorus:
-    case NodeKind::ParametricSeashell: return parametric_bounds(s);
+    case NodeKind::ParametricSeashell:
+      return parametric_bounds(s);
     case NodeKind::Union:
-    case NodeKind::RUnion: return all_united();
+    case NodeKind::RUnion:
+      return all_united();
     case NodeKind::Intersection:
     case NodeKind::RIntersection:
     case NodeKind::SuperEllipticIntersection:
-    case NodeKind::RoundIntersection: return all_intersected();
+    case NodeKind::RoundIntersection:
+      return all_intersected();
     case NodeKind::Difference:
     case NodeKind::RDifference:
     case NodeKind::RoundDifference:
-    case NodeKind::Shell: return child(0);
+    case NodeKind::Shell:
+      return child(0);
     // Blends that add material reach at most their radius beyond distance-like operands.
-    case NodeKind::SuperEllipticUnion: return all_united().expanded(std::max(P[0], P[1]));
-    case NodeKind::RoundUnion: return all_united().expanded(P[0]);
+    case NodeKind::SuperEllipticUnion:
+      return all_united().expanded(std::max(P[0], P[1]));
+    case NodeKind::RoundUnion:
+      return all_united().expanded(P[0]);
     case NodeKind::DisplacementUnion:
       // R-union >= (2 - √2) min(F1, F2) outside both, so the bump stays within a0 / 0.5858.
       return P[0] > 0 ? all_united().expanded(P[0] * 1.7072) : all_united();
@@ -146,7 +166,8 @@ Box3 bounds(const Shape& s) {
     case NodeKind::Rotate:
     case NodeKind::Scale:
     case NodeKind::Shear:
-    case NodeKind::Affine: return transform_box(model::transform_matrix(s), child(0));
+    case NodeKind::Affine:
+      return transform_box(model::transform_matrix(s), child(0));
     case NodeKind::PolarArray: {
       const Box3 b = child(0);
       if (b.is_empty() || !b.is_bounded()) return b.is_empty() ? b : Box3::infinite();
@@ -160,7 +181,8 @@ Box3 bounds(const Shape& s) {
       const Vec3 last = (P[0] - 1) * Vec3(P[1], P[2], P[3]);
       return b.united({b.lo + last, b.hi + last});
     }
-    case NodeKind::Offset: return P[0] > 0 ? child(0).expanded(P[0]) : child(0);
+    case NodeKind::Offset:
+      return P[0] > 0 ? child(0).expanded(P[0]) : child(0);
     case NodeKind::HelicalSweep: {
       const Box3 b = child(0);
       if (b.is_empty() || !b.is_bounded()) return b.is_empty() ? b : Box3::infinite();

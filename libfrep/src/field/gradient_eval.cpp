@@ -21,20 +21,38 @@ ValueGradient GradientEvaluator::eval(const Vec3& p) {
     auto scale = [&](double v, double k) { return Dual{v, k * a.dx, k * a.dy, k * a.dz}; };
     Dual& o = r[i];
     switch (in.op) {
-      case Op::Const: o = {in.imm, 0, 0, 0}; break;
-      case Op::X: o = {p.x(), 1, 0, 0}; break;
-      case Op::Y: o = {p.y(), 0, 1, 0}; break;
-      case Op::Z: o = {p.z(), 0, 0, 1}; break;
-      case Op::Neg: o = scale(-a.v, -1); break;
-      case Op::Abs: o = scale(std::abs(a.v), a.v < 0 ? -1 : 1); break;
+      case Op::Const:
+        o = {in.imm, 0, 0, 0};
+        break;
+      case Op::X:
+        o = {p.x(), 1, 0, 0};
+        break;
+      case Op::Y:
+        o = {p.y(), 0, 1, 0};
+        break;
+      case Op::Z:
+        o = {p.z(), 0, 0, 1};
+        break;
+      case Op::Neg:
+        o = scale(-a.v, -1);
+        break;
+      case Op::Abs:
+        o = scale(std::abs(a.v), a.v < 0 ? -1 : 1);
+        break;
       case Op::Sqrt: {
         const double s = std::sqrt(std::max(a.v, 0.0));
         o = scale(s, s > 0 ? 0.5 / s : 0);
         break;
       }
-      case Op::Square: o = scale(a.v * a.v, 2 * a.v); break;
-      case Op::Sin: o = scale(std::sin(a.v), std::cos(a.v)); break;
-      case Op::Cos: o = scale(std::cos(a.v), -std::sin(a.v)); break;
+      case Op::Square:
+        o = scale(a.v * a.v, 2 * a.v);
+        break;
+      case Op::Sin:
+        o = scale(std::sin(a.v), std::cos(a.v));
+        break;
+      case Op::Cos:
+        o = scale(std::cos(a.v), -std::sin(a.v));
+        break;
       case Op::Tan: {
         const double t = std::tan(a.v);
         o = scale(t, 1 + t * t);
@@ -50,19 +68,29 @@ ValueGradient GradientEvaluator::eval(const Vec3& p) {
         o = scale(std::acos(v), d > 0 ? -1 / d : 0);
         break;
       }
-      case Op::Atan: o = scale(std::atan(a.v), 1 / (1 + a.v * a.v)); break;
+      case Op::Atan:
+        o = scale(std::atan(a.v), 1 / (1 + a.v * a.v));
+        break;
       case Op::Exp: {
         const double e = std::exp(a.v);
         o = scale(e, e);
         break;
       }
-      case Op::Log: o = scale(std::log(a.v), 1 / a.v); break;
+      case Op::Log:
+        o = scale(std::log(a.v), 1 / a.v);
+        break;
       case Op::Floor:
       case Op::Ceil:
       case Op::Round:
-      case Op::Sign: o = {detail::apply(in.op, a.v, 0), 0, 0, 0}; break;
-      case Op::Add: o = {a.v + b.v, a.dx + b.dx, a.dy + b.dy, a.dz + b.dz}; break;
-      case Op::Sub: o = {a.v - b.v, a.dx - b.dx, a.dy - b.dy, a.dz - b.dz}; break;
+      case Op::Sign:
+        o = {detail::apply(in.op, a.v, 0), 0, 0, 0};
+        break;
+      case Op::Add:
+        o = {a.v + b.v, a.dx + b.dx, a.dy + b.dy, a.dz + b.dz};
+        break;
+      case Op::Sub:
+        o = {a.v - b.v, a.dx - b.dx, a.dy - b.dy, a.dz - b.dz};
+        break;
       case Op::Mul:
         o = {a.v * b.v, a.dx * b.v + a.v * b.dx, a.dy * b.v + a.v * b.dy, a.dz * b.v + a.v * b.dz};
         break;
@@ -79,8 +107,12 @@ ValueGradient GradientEvaluator::eval(const Vec3& p) {
         o = {v, ka * a.dx + kb * b.dx, ka * a.dy + kb * b.dy, ka * a.dz + kb * b.dz};
         break;
       }
-      case Op::Min: o = a.v <= b.v ? a : b; break;
-      case Op::Max: o = a.v >= b.v ? a : b; break;
+      case Op::Min:
+        o = a.v <= b.v ? a : b;
+        break;
+      case Op::Max:
+        o = a.v >= b.v ? a : b;
+        break;
       case Op::Atan2: {
         // atan2(y = a, x = b): d = (x dy - y dx) / (x² + y²)
         const double d2 = a.v * a.v + b.v * b.v, k = d2 > 0 ? 1 / d2 : 0;

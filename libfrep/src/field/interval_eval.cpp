@@ -19,7 +19,9 @@ using I = il::unprotect<Protected>::type;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-I whole() { return I(-kInf, kInf); }
+I whole() {
+  return I(-kInf, kInf);
+}
 
 // NaN bounds mean "no information" (e.g. inf - inf on an unbounded box): widen to everything.
 I fix(const I& v) {
@@ -34,11 +36,17 @@ I widen(const I& v) {
   return fix(I(lo, hi));
 }
 
-I make(double lo, double hi) { return (lo <= hi) ? I(lo, hi) : whole(); }
+I make(double lo, double hi) {
+  return (lo <= hi) ? I(lo, hi) : whole();
+}
 
-I monotone(double (*f)(double), const I& a) { return make(f(a.lower()), f(a.upper())); }
+I monotone(double (*f)(double), const I& a) {
+  return make(f(a.lower()), f(a.upper()));
+}
 
-double sign_of(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+double sign_of(double v) {
+  return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0);
+}
 
 I sqrt_clamped(const I& a) {
   if (a.upper() <= 0) return I(0.0, 0.0);
@@ -56,8 +64,7 @@ I log_interval(const I& a) {
 }
 
 I pow_interval(const I& a, const I& b) {
-  if (b.lower() == b.upper() && b.lower() == std::floor(b.lower()) &&
-      std::abs(b.lower()) <= 64)
+  if (b.lower() == b.upper() && b.lower() == std::floor(b.lower()) && std::abs(b.lower()) <= 64)
     return fix(bn::pow(a, int(b.lower())));
   // Real exponent: defined for a >= 0, where a^b = exp(b ln a) is monotone in each argument,
   // so its extremes over the rectangle sit at the corners.
@@ -120,35 +127,93 @@ Interval IntervalEvaluator::eval(const Box3& box) {
     const I& b = r[in.b];
     I o(0.0);
     switch (in.op) {
-      case Op::Const: o = I(in.imm); break;
-      case Op::X: o = I(box.lo.x(), box.hi.x()); break;
-      case Op::Y: o = I(box.lo.y(), box.hi.y()); break;
-      case Op::Z: o = I(box.lo.z(), box.hi.z()); break;
-      case Op::Neg: o = -a; break;
-      case Op::Abs: o = bn::abs(a); break;
-      case Op::Sqrt: o = sqrt_clamped(a); break;
-      case Op::Square: o = bn::square(a); break;
-      case Op::Sin: o = widen(bn::sin(a)); break;
-      case Op::Cos: o = widen(bn::cos(a)); break;
-      case Op::Tan: o = widen(bn::tan(a)); break;
-      case Op::Asin: o = widen(bn::asin(clamp_unit(a))); break;
-      case Op::Acos: o = widen(bn::acos(clamp_unit(a))); break;
-      case Op::Atan: o = widen(bn::atan(a)); break;
-      case Op::Exp: o = widen(bn::exp(a)); break;
-      case Op::Log: o = log_interval(a); break;
-      case Op::Floor: o = monotone(std::floor, a); break;
-      case Op::Ceil: o = monotone(std::ceil, a); break;
-      case Op::Round: o = monotone(std::round, a); break;
-      case Op::Sign: o = make(sign_of(a.lower()), sign_of(a.upper())); break;
-      case Op::Add: o = a + b; break;
-      case Op::Sub: o = a - b; break;
-      case Op::Mul: o = a * b; break;
-      case Op::Div: o = a / b; break;
-      case Op::Pow: o = pow_interval(a, b); break;
-      case Op::Min: o = bn::min(a, b); break;
-      case Op::Max: o = bn::max(a, b); break;
-      case Op::Atan2: o = atan2_interval(a, b); break;
-      case Op::Mod: o = mod_interval(a, b); break;
+      case Op::Const:
+        o = I(in.imm);
+        break;
+      case Op::X:
+        o = I(box.lo.x(), box.hi.x());
+        break;
+      case Op::Y:
+        o = I(box.lo.y(), box.hi.y());
+        break;
+      case Op::Z:
+        o = I(box.lo.z(), box.hi.z());
+        break;
+      case Op::Neg:
+        o = -a;
+        break;
+      case Op::Abs:
+        o = bn::abs(a);
+        break;
+      case Op::Sqrt:
+        o = sqrt_clamped(a);
+        break;
+      case Op::Square:
+        o = bn::square(a);
+        break;
+      case Op::Sin:
+        o = widen(bn::sin(a));
+        break;
+      case Op::Cos:
+        o = widen(bn::cos(a));
+        break;
+      case Op::Tan:
+        o = widen(bn::tan(a));
+        break;
+      case Op::Asin:
+        o = widen(bn::asin(clamp_unit(a)));
+        break;
+      case Op::Acos:
+        o = widen(bn::acos(clamp_unit(a)));
+        break;
+      case Op::Atan:
+        o = widen(bn::atan(a));
+        break;
+      case Op::Exp:
+        o = widen(bn::exp(a));
+        break;
+      case Op::Log:
+        o = log_interval(a);
+        break;
+      case Op::Floor:
+        o = monotone(std::floor, a);
+        break;
+      case Op::Ceil:
+        o = monotone(std::ceil, a);
+        break;
+      case Op::Round:
+        o = monotone(std::round, a);
+        break;
+      case Op::Sign:
+        o = make(sign_of(a.lower()), sign_of(a.upper()));
+        break;
+      case Op::Add:
+        o = a + b;
+        break;
+      case Op::Sub:
+        o = a - b;
+        break;
+      case Op::Mul:
+        o = a * b;
+        break;
+      case Op::Div:
+        o = a / b;
+        break;
+      case Op::Pow:
+        o = pow_interval(a, b);
+        break;
+      case Op::Min:
+        o = bn::min(a, b);
+        break;
+      case Op::Max:
+        o = bn::max(a, b);
+        break;
+      case Op::Atan2:
+        o = atan2_interval(a, b);
+        break;
+      case Op::Mod:
+        o = mod_interval(a, b);
+        break;
       case Op::External: {
         const I& c = r[in.c];
         const Box3 q{Vec3(a.lower(), b.lower(), c.lower()), Vec3(a.upper(), b.upper(), c.upper())};

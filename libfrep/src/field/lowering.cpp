@@ -2,6 +2,7 @@
 // Lowering of a model DAG to a tape: each node kind becomes arithmetic on the registers of the
 // point's (possibly transformed) coordinates. Constants are folded and identical instructions
 // merged, so shared subshapes and repeated subexpressions cost one evaluation.
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -27,6 +28,13 @@ using model::NodeKind;
 using model::Shape;
 using Reg = std::uint32_t;
 constexpr double kPi = std::numbers::pi;
+
+// Of a 3x3 matrix A: the square root of the smallest eigenvalue of AᵀA (closed-form solve).
+double smallest_singular_value(const Mat3& a) {
+  // The iterative solver: the closed form loses digits on repeated eigenvalues.
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(a.transpose() * a, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(es.eigenvalues()(0), 0.0));
+}
 
 struct Coords {
   Reg x, y, z;
@@ -59,14 +67,26 @@ class Lowering {
     Reg r = 0;
     switch (e.op()) {
       case model::ExprOp::Const:
-      case model::ExprOp::Param: r = c(e.value()); break;
+      case model::ExprOp::Param:
+        r = c(e.value());
+        break;
       case model::ExprOp::Var:
         switch (e.variable()) {
-          case model::Var::X: r = uv ? c(0) : p.x; break;
-          case model::Var::Y: r = uv ? c(0) : p.y; break;
-          case model::Var::Z: r = uv ? c(0) : p.z; break;
-          case model::Var::U: r = uv ? p.x : c(0); break;
-          case model::Var::V: r = uv ? p.y : c(0); break;
+          case model::Var::X:
+            r = uv ? c(0) : p.x;
+            break;
+          case model::Var::Y:
+            r = uv ? c(0) : p.y;
+            break;
+          case model::Var::Z:
+            r = uv ? c(0) : p.z;
+            break;
+          case model::Var::U:
+            r = uv ? p.x : c(0);
+            break;
+          case model::Var::V:
+            r = uv ? p.y : c(0);
+            break;
         }
         break;
       default: {
@@ -88,7 +108,8 @@ class Lowering {
       if (ca && cb) return c(detail::apply(op, value(a), n == 2 ? value(b) : 0));
       if (auto s = simplify(op, a, b)) return *s;
     }
-    if ((op == Op::Add || op == Op::Mul || op == Op::Min || op == Op::Max) && a > b) std::swap(a, b);
+    if ((op == Op::Add || op == Op::Mul || op == Op::Min || op == Op::Max) && a > b)
+      std::swap(a, b);
     const auto key = std::tuple(op, a, b, cc, imm);
     if (auto it = cse_.find(key); it != cse_.end()) return it->second;
     const Reg r = Reg(tape_.code.size());
@@ -139,7 +160,8 @@ class Lowering {
         if (is(b, 2)) return emit(Op::Square, a);
         if (is(b, 0.5)) return emit(Op::Sqrt, a);
         break;
-      default: break;
+      default:
+        break;
     }
     return std::nullopt;
   }
@@ -147,32 +169,58 @@ class Lowering {
   static Op expr_op(model::ExprOp op) {
     using E = model::ExprOp;
     switch (op) {
-      case E::Neg: return Op::Neg;
-      case E::Abs: return Op::Abs;
-      case E::Sqrt: return Op::Sqrt;
-      case E::Square: return Op::Square;
-      case E::Sin: return Op::Sin;
-      case E::Cos: return Op::Cos;
-      case E::Tan: return Op::Tan;
-      case E::Asin: return Op::Asin;
-      case E::Acos: return Op::Acos;
-      case E::Atan: return Op::Atan;
-      case E::Exp: return Op::Exp;
-      case E::Log: return Op::Log;
-      case E::Floor: return Op::Floor;
-      case E::Ceil: return Op::Ceil;
-      case E::Round: return Op::Round;
-      case E::Sign: return Op::Sign;
-      case E::Add: return Op::Add;
-      case E::Sub: return Op::Sub;
-      case E::Mul: return Op::Mul;
-      case E::Div: return Op::Div;
-      case E::Pow: return Op::Pow;
-      case E::Min: return Op::Min;
-      case E::Max: return Op::Max;
-      case E::Atan2: return Op::Atan2;
-      case E::Mod: return Op::Mod;
-      default: break;
+      case E::Neg:
+        return Op::Neg;
+      case E::Abs:
+        return Op::Abs;
+      case E::Sqrt:
+        return Op::Sqrt;
+      case E::Square:
+        return Op::Square;
+      case E::Sin:
+        return Op::Sin;
+      case E::Cos:
+        return Op::Cos;
+      case E::Tan:
+        return Op::Tan;
+      case E::Asin:
+        return Op::Asin;
+      case E::Acos:
+        return Op::Acos;
+      case E::Atan:
+        return Op::Atan;
+      case E::Exp:
+        return Op::Exp;
+      case E::Log:
+        return Op::Log;
+      case E::Floor:
+        return Op::Floor;
+      case E::Ceil:
+        return Op::Ceil;
+      case E::Round:
+        return Op::Round;
+      case E::Sign:
+        return Op::Sign;
+      case E::Add:
+        return Op::Add;
+      case E::Sub:
+        return Op::Sub;
+      case E::Mul:
+        return Op::Mul;
+      case E::Div:
+        return Op::Div;
+      case E::Pow:
+        return Op::Pow;
+      case E::Min:
+        return Op::Min;
+      case E::Max:
+        return Op::Max;
+      case E::Atan2:
+        return Op::Atan2;
+      case E::Mod:
+        return Op::Mod;
+      default:
+        break;
     }
     throw Error(ErrorCode::Unsupported, "formula", "compile: formula op without a tape op");
   }
@@ -245,19 +293,25 @@ class Lowering {
   Reg lower(const Shape& s, const Coords& p) {
     const auto P = s.params();
     switch (s.kind()) {
-      case NodeKind::Sphere: return addc(len3(p.x, p.y, p.z), -P[0]);
-      case NodeKind::Ellipsoid: return ellipsoid_field(p, P[0], P[1], P[2]);
+      case NodeKind::Sphere:
+        return addc(len3(p.x, p.y, p.z), -P[0]);
+      case NodeKind::Ellipsoid:
+        return ellipsoid_field(p, P[0], P[1], P[2]);
       case NodeKind::Box:
-        return box_distance({addc(abs(p.x), -P[0] / 2), addc(abs(p.y), -P[1] / 2),
-                             addc(abs(p.z), -P[2] / 2)});
+        return box_distance(
+            {addc(abs(p.x), -P[0] / 2), addc(abs(p.y), -P[1] / 2), addc(abs(p.z), -P[2] / 2)});
       case NodeKind::Cylinder:
         return box_distance({addc(rho(p), -P[0]), addc(abs(addc(p.z, -P[1] / 2)), -P[1] / 2)});
-      case NodeKind::Cone: return cone_field(p, P[0], P[1], P[2]);
-      case NodeKind::Torus: return torus_field(p, P[0], P[1]);
+      case NodeKind::Cone:
+        return cone_field(p, P[0], P[1], P[2]);
+      case NodeKind::Torus:
+        return torus_field(p, P[0], P[1]);
       case NodeKind::HalfSpace:
         return addc(add(add(mulc(p.x, P[0]), mulc(p.y, P[1])), mulc(p.z, P[2])), -P[3]);
-      case NodeKind::Quadric: return quadric(p, P);
-      case NodeKind::Implicit: return formula(s.exprs()[0], p, false);
+      case NodeKind::Quadric:
+        return quadric(p, P);
+      case NodeKind::Implicit:
+        return formula(s.exprs()[0], p, false);
       case NodeKind::Explicit: {
         Reg f = sub(p.z, formula(s.exprs()[0], p, false));
         f = max(f, sub(c(P[4]), p.z));
@@ -269,13 +323,20 @@ class Lowering {
       case NodeKind::ParametricCylinder:
       case NodeKind::ParametricCone:
       case NodeKind::ParametricTorus:
-      case NodeKind::ParametricSeashell: return parametric(s, p);
-      case NodeKind::Union: return fold_children(s, p, Op::Min, false);
-      case NodeKind::Intersection: return fold_children(s, p, Op::Max, false);
-      case NodeKind::Difference: return fold_children(s, p, Op::Max, true);
-      case NodeKind::RUnion: return r_fold(s, p, -1.0, false);
-      case NodeKind::RIntersection: return r_fold(s, p, +1.0, false);
-      case NodeKind::RDifference: return r_fold(s, p, +1.0, true);
+      case NodeKind::ParametricSeashell:
+        return parametric(s, p);
+      case NodeKind::Union:
+        return fold_children(s, p, Op::Min, false);
+      case NodeKind::Intersection:
+        return fold_children(s, p, Op::Max, false);
+      case NodeKind::Difference:
+        return fold_children(s, p, Op::Max, true);
+      case NodeKind::RUnion:
+        return r_fold(s, p, -1.0, false);
+      case NodeKind::RIntersection:
+        return r_fold(s, p, +1.0, false);
+      case NodeKind::RDifference:
+        return r_fold(s, p, +1.0, true);
       case NodeKind::SuperEllipticUnion: {
         const Reg a = shape(s.child(0), p), b = shape(s.child(1), p);
         const Reg ta = pow_c(pos(sub(c(1), mulc(a, 1 / P[0]))), P[2]);
@@ -316,19 +377,22 @@ class Lowering {
       case NodeKind::Affine: {
         const Mat4 m = model::transform_matrix(s);
         // The smallest singular value keeps the transformed field's Lipschitz bound.
-        const Eigen::JacobiSVD<Mat3> svd(m.topLeftCorner<3, 3>());
-        const double smin = svd.singularValues().minCoeff();
+        const double smin = smallest_singular_value(m.topLeftCorner<3, 3>());
         const Reg f = shape(s.child(0), apply_inverse(m, p));
         return std::abs(smin - 1) < 1e-12 ? f : mulc(f, smin);
       }
-      case NodeKind::PolarArray: return polar_array(s, p);
-      case NodeKind::LinearArray: return linear_array(s, p);
-      case NodeKind::Offset: return addc(shape(s.child(0), p), -P[0]);
+      case NodeKind::PolarArray:
+        return polar_array(s, p);
+      case NodeKind::LinearArray:
+        return linear_array(s, p);
+      case NodeKind::Offset:
+        return addc(shape(s.child(0), p), -P[0]);
       case NodeKind::Shell: {
         const Reg f = shape(s.child(0), p);
         return max(f, neg(addc(f, P[0])));
       }
-      case NodeKind::HelicalSweep: return helical_sweep(s, p);
+      case NodeKind::HelicalSweep:
+        return helical_sweep(s, p);
     }
     throw Error(ErrorCode::Unsupported, "shape",
                 "compile: no lowering for node kind " + std::string(s.kind_name()));
@@ -385,8 +449,12 @@ class Lowering {
     const auto own = P.subspan(model::kParametricDomainParams.size());
     Reg f = 0;
     switch (s.kind()) {
-      case NodeKind::ParametricEllipsoid: f = ellipsoid_field(p, own[0], own[1], own[2]); break;
-      case NodeKind::ParametricTorus: f = torus_field(p, own[0], own[1]); break;
+      case NodeKind::ParametricEllipsoid:
+        f = ellipsoid_field(p, own[0], own[1], own[2]);
+        break;
+      case NodeKind::ParametricTorus:
+        f = torus_field(p, own[0], own[1]);
+        break;
       case NodeKind::ParametricCylinder: {
         const double z0 = own[2] * surf.domain.v0, z1 = own[2] * surf.domain.v1;
         const Reg side = mulc(addc(len2(mulc(p.x, 1 / own[0]), mulc(p.y, 1 / own[1])), -1),
@@ -417,8 +485,8 @@ class Lowering {
         std::vector<std::array<std::uint32_t, 3>> triangles;
         tessellate_uniform(surf, options_.parametric_samples, vertices, triangles);
         if (closed) orient_outward(vertices, triangles);
-        auto field = std::make_shared<SampledSurface>(std::move(vertices), std::move(triangles),
-                                                      closed);
+        auto field =
+            std::make_shared<SampledSurface>(std::move(vertices), std::move(triangles), closed);
         tape_.externals.push_back(field);
         f = emit(Op::External, p.x, p.y, p.z, double(tape_.externals.size() - 1));
         if (!closed) return addc(f, -t / 2);
@@ -474,11 +542,14 @@ class Lowering {
     const Shape& child = s.child(0);
     if (n == 1) return shape(child, p);
     if (options_.fold_arrays && fits_sector(child, step / 2)) {
-      // Sign-exact: a point in copy k's sector can only be inside copy k.
-      const double mid = full ? kPi : step * (n - 1) / 2;
-      const Reg theta = emit(Op::Atan2, p.y, p.x);
-      const Reg shifted = addc(emit(Op::Mod, addc(theta, kPi - mid), c(2 * kPi)), mid - kPi);
-      Reg k = emit(Op::Round, mulc(shifted, 1 / step));
+      // Sign-exact: a point in copy k's sector can only be inside copy k. The angle is measured
+      // in a frame turned by gamma so that atan2's cut falls on a sector boundary (full circle)
+      // or opposite the arc's middle (partial arc), never through a copy.
+      const double gamma = full ? step / 2 - kPi : step * (n - 1) / 2;
+      const double cg = std::cos(gamma), sg = std::sin(gamma);
+      const Reg xr = add(mulc(p.x, cg), mulc(p.y, sg)), yr = sub(mulc(p.y, cg), mulc(p.x, sg));
+      const Reg theta = addc(emit(Op::Atan2, yr, xr), gamma);
+      Reg k = emit(Op::Round, mulc(theta, 1 / step));
       if (!full) k = clamp(k, 0, n - 1);
       return shape(child, rotate_z_inverse(p, mulc(k, step)));
     }
@@ -500,16 +571,16 @@ class Lowering {
     const Vec3 dir = step / len;
     // Copy 0 must stay in the slab |p · dir| < len / 2.
     const bool fits = options_.fold_arrays && solid_within(child, [&](const Box3& c) {
-      double lo = 0, hi = 0;
-      for (int i = 0; i < 3; ++i) {
-        lo += std::min(dir[i] * c.lo[i], dir[i] * c.hi[i]);
-        hi += std::max(dir[i] * c.lo[i], dir[i] * c.hi[i]);
-      }
-      return lo > -len / 2 && hi < len / 2;
-    });
+                        double lo = 0, hi = 0;
+                        for (int i = 0; i < 3; ++i) {
+                          lo += std::min(dir[i] * c.lo[i], dir[i] * c.hi[i]);
+                          hi += std::max(dir[i] * c.lo[i], dir[i] * c.hi[i]);
+                        }
+                        return lo > -len / 2 && hi < len / 2;
+                      });
     if (options_.fold_arrays && fits) {
-      const Reg t = add(add(mulc(p.x, dir.x() / len), mulc(p.y, dir.y() / len)),
-                        mulc(p.z, dir.z() / len));
+      const Reg t =
+          add(add(mulc(p.x, dir.x() / len), mulc(p.y, dir.y() / len)), mulc(p.z, dir.z() / len));
       return shape(child, shifted(clamp(emit(Op::Round, t), 0, n - 1)));
     }
     Reg r = shape(child, p);
@@ -529,7 +600,9 @@ class Lowering {
                          "< pitch = " + format_number(pitch) + " (windings must not touch)");
     const double end = 2 * kPi * turns;
     const Reg r = rho(p);
-    const Reg theta = emit(Op::Mod, emit(Op::Atan2, p.y, p.x), c(2 * kPi));  // [0, 2π)
+    // Angle in (0, 2π] with its only cut on the start half-plane (where the winding changes
+    // anyway), so intervals stay tight across the 180° direction.
+    const Reg theta = addc(emit(Op::Atan2, neg(p.y), neg(p.x)), kPi);
     // Winding index: nearest in z, limited to the windings that exist at this angle.
     const Reg lift = mulc(theta, pitch / (2 * kPi));
     Reg w = emit(Op::Round, mulc(sub(p.z, lift), 1 / pitch));

@@ -13,10 +13,9 @@ int operand_count(Op op) {
 
 std::string_view op_name(Op op) {
   static constexpr std::string_view names[] = {
-      "const", "x",    "y",    "z",     "neg",  "abs",  "sqrt", "square", "sin",
-      "cos",   "tan",  "asin", "acos",  "atan", "exp",  "log",  "floor",  "ceil",
-      "round", "sign", "add",  "sub",   "mul",  "div",  "pow",  "min",    "max",
-      "atan2", "mod",  "external"};
+      "const", "x",    "y",    "z",    "neg", "abs", "sqrt",  "square", "sin",   "cos",
+      "tan",   "asin", "acos", "atan", "exp", "log", "floor", "ceil",   "round", "sign",
+      "add",   "sub",  "mul",  "div",  "pow", "min", "max",   "atan2",  "mod",   "external"};
   return names[static_cast<int>(op)];
 }
 

@@ -15,14 +15,24 @@ double PointEvaluator::eval(const Vec3& p) {
   for (std::size_t i = 0; i < code.size(); ++i) {
     const Instruction& in = code[i];
     switch (in.op) {
-      case Op::Const: r[i] = in.imm; break;
-      case Op::X: r[i] = p.x(); break;
-      case Op::Y: r[i] = p.y(); break;
-      case Op::Z: r[i] = p.z(); break;
+      case Op::Const:
+        r[i] = in.imm;
+        break;
+      case Op::X:
+        r[i] = p.x();
+        break;
+      case Op::Y:
+        r[i] = p.y();
+        break;
+      case Op::Z:
+        r[i] = p.z();
+        break;
       case Op::External:
         r[i] = tape_->externals[std::size_t(in.imm)]->value(Vec3(r[in.a], r[in.b], r[in.c]));
         break;
-      default: r[i] = detail::apply(in.op, r[in.a], r[in.b]); break;
+      default:
+        r[i] = detail::apply(in.op, r[in.a], r[in.b]);
+        break;
     }
   }
   return r[tape_->output];

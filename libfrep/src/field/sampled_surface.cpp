@@ -8,7 +8,6 @@
 #include <limits>
 #include <numeric>
 #include <string>
-#include <unordered_map>
 
 #include "frep/error.hpp"
 
@@ -20,7 +19,7 @@ using Triangle = std::array<std::uint32_t, 3>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::uint32_t kLeafSize = 4;
 constexpr int kSahBins = 16;
-// Below this depth the build splits at the median, which bounds the depth (and so the
+// Beyond this depth the build splits at the median, which bounds the depth (and so the
 // traversal stack) whatever the triangle distribution.
 constexpr int kSahMaxDepth = 40;
 constexpr int kStackSize = 128;
@@ -192,49 +191,50 @@ SampledSurface::Tree::Tree(const std::vector<Vec3>& vertices,
   nodes.reserve(2 * (count / kLeafSize + 1));
   build(items, 0, count, 0);
 
-  // Face normals and vertex normals from the input order; everything else in tree order.
-  std::vector<Vec3> input_face_normal(count, Vec3::Zero());
-  std::vector<std::uint8_t> input_degenerate(count, 0);
-  vertex_normal.assign(vertices.size(), Vec3::Zero());
-  std::unordered_map<std::uint64_t, Vec3> edge_sum;
-  edge_sum.reserve(count * 3 / 2 + 1);
-  for (std::uint32_t t = 0; t < count; ++t) {
-    const Triangle& tri = triangles[t];
-    const Vec3& a = vertices[tri[0]];
-    const Vec3& b = vertices[tri[1]];
-    const Vec3& c = vertices[tri[2]];
-    const Vec3 n = (b - a).cross(c - a);
-    const double len = n.norm();
-    const bool degen = !(len > 1e-14 * (b - a).norm() * (c - a).norm());
-    input_degenerate[t] = degen ? 1 : 0;
-    const Vec3 unit = degen ? Vec3::Zero() : Vec3(n / len);
-    input_face_normal[t] = unit;
-    for (int k = 0; k < 3; ++k) {
-      const Vec3& p = vertices[tri[k]];
-      const Vec3 e1 = vertices[tri[(k + 1) % 3]] - p;
-      const Vec3 e2 = vertices[tri[(k + 2) % 3]] - p;
-      const double angle = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
-      vertex_normal[tri[k]] += angle * unit;
-      auto [it, fresh] = edge_sum.try_emplace(edge_key(tri[k], tri[(k + 1) % 3]), unit);
-      if (!fresh) it->second += unit;
-    }
-  }
-
+  // Per-triangle data in tree order; vertex normals per input vertex.
   corners.resize(count);
   degenerate.resize(count);
   face_normal.resize(count);
   edge_normal.resize(count);
   indices.resize(count);
+  vertex_normal.assign(vertices.size(), Vec3::Zero());
   for (std::uint32_t s = 0; s < count; ++s) {
-    const std::uint32_t t = items[s].triangle;
-    const Triangle& tri = triangles[t];
+    const Triangle& tri = triangles[items[s].triangle];
     indices[s] = tri;
-    degenerate[s] = input_degenerate[t];
-    face_normal[s] = input_face_normal[t];
+    for (int k = 0; k < 3; ++k) corners[s][k] = vertices[tri[k]];
+    const auto& [a, b, c] = corners[s];
+    const Vec3 n = (b - a).cross(c - a);
+    const double len = n.norm();
+    const bool degen = !(len > 1e-14 * (b - a).norm() * (c - a).norm());
+    degenerate[s] = degen ? 1 : 0;
+    face_normal[s] = degen ? Vec3::Zero() : Vec3(n / len);
     for (int k = 0; k < 3; ++k) {
-      corners[s][k] = vertices[tri[k]];
-      edge_normal[s][k] = edge_sum.at(edge_key(tri[k], tri[(k + 1) % 3]));
+      const Vec3 e1 = corners[s][(k + 1) % 3] - corners[s][k];
+      const Vec3 e2 = corners[s][(k + 2) % 3] - corners[s][k];
+      vertex_normal[tri[k]] += std::atan2(e1.cross(e2).norm(), e1.dot(e2)) * face_normal[s];
     }
+  }
+
+  // Edge pseudo-normals: sort the edge uses by their undirected key, then sum each run (a
+  // sort beats a hash map here, and the sums come out in a fixed order).
+  struct EdgeUse {
+    std::uint64_t key;
+    std::uint32_t use;  // 3 * slot + local edge
+  };
+  std::vector<EdgeUse> uses(3 * static_cast<std::size_t>(count));
+  for (std::uint32_t s = 0; s < count; ++s) {
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      uses[3 * s + k] = {edge_key(indices[s][k], indices[s][(k + 1) % 3]), 3 * s + k};
+    }
+  }
+  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+    return x.key < y.key || (x.key == y.key && x.use < y.use);
+  });
+  for (std::size_t i = 0; i < uses.size();) {
+    std::size_t j = i;
+    Vec3 sum = Vec3::Zero();
+    for (; j < uses.size() && uses[j].key == uses[i].key; ++j) sum += face_normal[uses[j].use / 3];
+    for (; i < j; ++i) edge_normal[uses[i].use / 3][uses[i].use % 3] = sum;
   }
 }
 

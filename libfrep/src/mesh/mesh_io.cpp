@@ -17,7 +17,6 @@
 #include <filesystem>
 #include <limits>
 #include <string_view>
-#include <unordered_map>
 
 #include "frep/error.hpp"
 
@@ -35,6 +34,15 @@ std::uint32_t from_little_endian(std::uint32_t v) {
     v = (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
   }
   return v;
+}
+
+// Case-insensitive equality with a lower-case word, without allocating (STL keywords).
+bool is_word(std::string_view tok, std::string_view word) {
+  if (tok.size() != word.size()) return false;
+  for (std::size_t i = 0; i < tok.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(tok[i])) != word[i]) return false;
+  }
+  return true;
 }
 
 bool ends_with(std::string_view s, std::string_view suffix) {
@@ -186,7 +194,8 @@ void write_off(Sink& s, const TriMesh& m) {
 
 // Binary little-endian with double coordinates: compact, and exact like the text formats.
 void write_ply(Sink& s, const TriMesh& m) {
-  s.text("ply\nformat binary_little_endian 1.0\ncomment written by frep, units mm\nelement vertex ");
+  s.text(
+      "ply\nformat binary_little_endian 1.0\ncomment written by frep, units mm\nelement vertex ");
   s.integer(m.vertices.size());
   s.text("\nproperty double x\nproperty double y\nproperty double z\nelement face ");
   s.integer(m.triangles.size());
@@ -206,6 +215,10 @@ std::string read_file(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw_io(path, "read", errno);
   std::string data;
+  // One allocation of the right size: appending chunks to a growing string copies it many
+  // times over for a file of hundreds of MB.
+  struct stat st {};
+  if (::fstat(::fileno(f), &st) == 0 && st.st_size > 0) data.reserve(std::size_t(st.st_size));
   char buf[1 << 16];
   std::size_t n;
   while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) data.append(buf, n);
@@ -320,47 +333,65 @@ Vec3 read_point(Tokens& t, const std::string& path, bool same_line) {
   return p;
 }
 
-// Welds STL corners by exact position (0 and -0 are one position).
+// Welds STL corners by exact position (0 and -0 are one position): an open-addressing table of
+// vertex indices, since a large STL has millions of corners.
 class Welder {
  public:
-  explicit Welder(TriMesh& m) : m_(m) {}
+  Welder(TriMesh& m, std::size_t corners) : m_(m) {
+    // A closed mesh has about half as many vertices as triangles, a sixth of its corners.
+    std::size_t cap = 1024;
+    while (cap < corners / 2) cap *= 2;
+    slots_.assign(cap, kEmpty);
+    m_.vertices.reserve(corners / 6 + 16);
+  }
+
   std::uint32_t add(Vec3 p) {
     for (int i = 0; i < 3; ++i) {
       if (p[i] == 0) p[i] = 0;
     }
-    const Key k{std::bit_cast<std::uint64_t>(p.x()), std::bit_cast<std::uint64_t>(p.y()),
-                std::bit_cast<std::uint64_t>(p.z())};
-    const auto [it, inserted] = index_.try_emplace(k, std::uint32_t(m_.vertices.size()));
-    if (inserted) m_.vertices.push_back(p);
-    return it->second;
+    if (2 * (m_.vertices.size() + 1) > slots_.size()) grow();
+    std::size_t s = slot(p);
+    while (slots_[s] != kEmpty) {
+      if (m_.vertices[slots_[s]] == p) return slots_[s];
+      s = (s + 1) & (slots_.size() - 1);
+    }
+    slots_[s] = std::uint32_t(m_.vertices.size());
+    m_.vertices.push_back(p);
+    return slots_[s];
   }
 
  private:
-  struct Key {
-    std::uint64_t x, y, z;
-    bool operator==(const Key&) const = default;
-  };
-  struct Hash {
-    std::size_t operator()(const Key& k) const {
-      std::uint64_t h = k.x * 0x9e3779b97f4a7c15ULL;
-      h ^= (h >> 29) ^ (k.y * 0xbf58476d1ce4e5b9ULL);
-      h ^= (h >> 31) ^ (k.z * 0x94d049bb133111ebULL);
-      return std::size_t(h ^ (h >> 32));
+  static constexpr std::uint32_t kEmpty = ~std::uint32_t(0);
+
+  std::size_t slot(const Vec3& p) const {
+    std::uint64_t h = std::bit_cast<std::uint64_t>(p.x()) * 0x9e3779b97f4a7c15ULL;
+    h = (h ^ (h >> 29) ^ std::bit_cast<std::uint64_t>(p.y())) * 0xbf58476d1ce4e5b9ULL;
+    h = (h ^ (h >> 31) ^ std::bit_cast<std::uint64_t>(p.z())) * 0x94d049bb133111ebULL;
+    return std::size_t(h ^ (h >> 32)) & (slots_.size() - 1);
+  }
+
+  void grow() {
+    slots_.assign(slots_.size() * 2, kEmpty);
+    for (std::uint32_t v = 0; v < m_.vertices.size(); ++v) {
+      std::size_t s = slot(m_.vertices[v]);
+      while (slots_[s] != kEmpty) s = (s + 1) & (slots_.size() - 1);
+      slots_[s] = v;
     }
-  };
+  }
+
   TriMesh& m_;
-  std::unordered_map<Key, std::uint32_t, Hash> index_;
+  std::vector<std::uint32_t> slots_;
 };
 
 // ---- reading: formats ------------------------------------------------------------------------
 
-TriMesh read_stl_binary(const std::string& data) {
+TriMesh read_stl_binary(const std::string& data, const std::string& path) {
   std::uint32_t n;
   std::memcpy(&n, data.data() + 80, 4);
   n = from_little_endian(n);
   TriMesh m;
   m.triangles.reserve(n);
-  Welder weld(m);
+  Welder weld(m, 3 * std::size_t(n));
   const auto f32 = [&](std::size_t at) {
     std::uint32_t bits;
     std::memcpy(&bits, data.data() + at, 4);
@@ -370,7 +401,11 @@ TriMesh read_stl_binary(const std::string& data) {
     const std::size_t at = 84 + 50 * std::size_t(t) + 12;  // skip the stored normal
     Triangle tri;
     for (int v = 0; v < 3; ++v) {
-      tri[v] = weld.add(Vec3(f32(at + 12 * v), f32(at + 12 * v + 4), f32(at + 12 * v + 8)));
+      const Vec3 p(f32(at + 12 * v), f32(at + 12 * v + 4), f32(at + 12 * v + 8));
+      if (!p.allFinite()) {
+        throw_parse(path, 0, "triangle " + std::to_string(t) + " has a non-finite coordinate");
+      }
+      tri[v] = weld.add(p);
     }
     m.triangles.push_back(tri);
   }
@@ -379,28 +414,29 @@ TriMesh read_stl_binary(const std::string& data) {
 
 void expect_word(Tokens& t, std::string_view word, const std::string& path) {
   const std::string_view tok = t.any();
-  if (lower(std::string(tok)) != word) {
+  if (!is_word(tok, word)) {
     throw_parse(path, t.line(), "expected '" + std::string(word) + "', found " + shown(tok));
   }
 }
 
 TriMesh read_stl_ascii(const std::string& data, const std::string& path) {
   TriMesh m;
-  Welder weld(m);
+  Welder weld(m, data.size() / 80);  // about 250 bytes of text per facet
   Tokens t(data, false);
   expect_word(t, "solid", path);
   t.next_line();  // the solid's name, if any
   for (;;) {
     if (t.at_end()) throw_parse(path, t.line(), "missing 'endsolid'");
-    const std::string word = lower(std::string(t.any()));
-    if (word == "endsolid") {
+    const std::string_view word = t.any();
+    if (is_word(word, "endsolid")) {
       t.next_line();
       if (t.at_end()) break;
       expect_word(t, "solid", path);  // several solids in one file
       t.next_line();
       continue;
     }
-    if (word != "facet") throw_parse(path, t.line(), "expected 'facet', found '" + word + "'");
+    if (!is_word(word, "facet"))
+      throw_parse(path, t.line(), "expected 'facet', found " + shown(word));
     t.next_line();  // the normal: recomputed from the winding anyway
     expect_word(t, "outer", path);
     expect_word(t, "loop", path);
@@ -511,8 +547,9 @@ TriMesh read_off(const std::string& data, const std::string& path) {
       const std::string_view tok = t.on_line();
       long long idx = 0;
       if (!parse_integer(tok, idx) || idx < 0 || std::size_t(idx) >= nv) {
-        throw_parse(path, t.line(), "expected a vertex index below " + std::to_string(nv) +
-                                        ", found " + shown(tok));
+        throw_parse(
+            path, t.line(),
+            "expected a vertex index below " + std::to_string(nv) + ", found " + shown(tok));
       }
       face.push_back(std::uint32_t(idx));
     }
@@ -523,26 +560,52 @@ TriMesh read_off(const std::string& data, const std::string& path) {
 }
 
 // PLY: the header's elements and properties drive the body, ASCII or binary.
+enum class PlyType { None, I8, U8, I16, U16, I32, U32, F32, F64 };
+
+// Both spellings of the PLY spec (char / int8, ...), looked up once per property.
+PlyType ply_type(std::string_view t) {
+  if (t == "char" || t == "int8") return PlyType::I8;
+  if (t == "uchar" || t == "uint8") return PlyType::U8;
+  if (t == "short" || t == "int16") return PlyType::I16;
+  if (t == "ushort" || t == "uint16") return PlyType::U16;
+  if (t == "int" || t == "int32") return PlyType::I32;
+  if (t == "uint" || t == "uint32") return PlyType::U32;
+  if (t == "float" || t == "float32") return PlyType::F32;
+  if (t == "double" || t == "float64") return PlyType::F64;
+  return PlyType::None;
+}
+
+int ply_size(PlyType t) {
+  switch (t) {
+    case PlyType::I8:
+    case PlyType::U8:
+      return 1;
+    case PlyType::I16:
+    case PlyType::U16:
+      return 2;
+    case PlyType::I32:
+    case PlyType::U32:
+    case PlyType::F32:
+      return 4;
+    case PlyType::F64:
+      return 8;
+    case PlyType::None:
+      break;
+  }
+  return 0;
+}
+
 struct PlyProperty {
   std::string name;
-  std::string type;        // scalar type, or the item type of a list
-  std::string count_type;  // empty unless a list
+  PlyType type = PlyType::None;        // scalar type, or the item type of a list
+  PlyType count_type = PlyType::None;  // None unless a list
+  bool is_list() const { return count_type != PlyType::None; }
 };
 struct PlyElement {
   std::string name;
   std::size_t count = 0;
   std::vector<PlyProperty> props;
 };
-
-int ply_size(const std::string& type) {
-  if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
-  if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
-  if (type == "int" || type == "uint" || type == "float" || type == "int32" || type == "uint32" ||
-      type == "float32")
-    return 4;
-  if (type == "double" || type == "float64") return 8;
-  return 0;
-}
 
 class PlyBody {
  public:
@@ -555,7 +618,7 @@ class PlyBody {
     }
   }
 
-  double scalar(const std::string& type) {
+  double scalar(PlyType type) {
     if (format_ == 0) {
       const std::string_view tok = tokens_.any();
       double v = 0;
@@ -576,18 +639,30 @@ class PlyBody {
   std::size_t line() const { return format_ == 0 ? line_base_ + tokens_.line() : 0; }
 
  private:
-  static double decode(const std::string& type, const unsigned char* b) {
+  static double decode(PlyType type, const unsigned char* b) {
     const auto get = [&](auto v) {
       std::memcpy(&v, b, sizeof v);
       return double(v);
     };
-    if (type == "char" || type == "int8") return get(std::int8_t());
-    if (type == "uchar" || type == "uint8") return get(std::uint8_t());
-    if (type == "short" || type == "int16") return get(std::int16_t());
-    if (type == "ushort" || type == "uint16") return get(std::uint16_t());
-    if (type == "int" || type == "int32") return get(std::int32_t());
-    if (type == "uint" || type == "uint32") return get(std::uint32_t());
-    if (type == "float" || type == "float32") return get(float());
+    switch (type) {
+      case PlyType::I8:
+        return get(std::int8_t());
+      case PlyType::U8:
+        return get(std::uint8_t());
+      case PlyType::I16:
+        return get(std::int16_t());
+      case PlyType::U16:
+        return get(std::uint16_t());
+      case PlyType::I32:
+        return get(std::int32_t());
+      case PlyType::U32:
+        return get(std::uint32_t());
+      case PlyType::F32:
+        return get(float());
+      case PlyType::F64:
+      case PlyType::None:
+        break;
+    }
     return get(double());
   }
 
@@ -633,16 +708,15 @@ TriMesh read_ply(const std::string& data, const std::string& path) {
     } else if (word == "property") {
       if (elements.empty()) throw_parse(path, t.line(), "a property before any element");
       PlyProperty p;
-      std::string type(t.on_line());
+      std::string_view type = t.on_line();
       if (type == "list") {
-        p.count_type = std::string(t.on_line());
-        type = std::string(t.on_line());
-        if (ply_size(p.count_type) == 0) {
-          throw_parse(path, t.line(), "unknown PLY type '" + p.count_type + "'");
-        }
+        const std::string_view count = t.on_line();
+        p.count_type = ply_type(count);
+        if (!p.is_list()) throw_parse(path, t.line(), "unknown PLY type " + shown(count));
+        type = t.on_line();
       }
-      if (ply_size(type) == 0) throw_parse(path, t.line(), "unknown PLY type '" + type + "'");
-      p.type = type;
+      p.type = ply_type(type);
+      if (p.type == PlyType::None) throw_parse(path, t.line(), "unknown PLY type " + shown(type));
       p.name = std::string(t.on_line());
       elements.back().props.push_back(p);
     } else if (word != "comment" && word != "obj_info" && !word.empty()) {
@@ -665,10 +739,10 @@ TriMesh read_ply(const std::string& data, const std::string& path) {
     int list = -1;
     for (std::size_t i = 0; i < e.props.size(); ++i) {
       const PlyProperty& p = e.props[i];
-      if (p.count_type.empty() && p.name.size() == 1 && p.name[0] >= 'x' && p.name[0] <= 'z') {
+      if (!p.is_list() && p.name.size() == 1 && p.name[0] >= 'x' && p.name[0] <= 'z') {
         xyz[p.name[0] - 'x'] = int(i);
       }
-      if (!p.count_type.empty() && (p.name == "vertex_indices" || p.name == "vertex_index")) {
+      if (p.is_list() && (p.name == "vertex_indices" || p.name == "vertex_index")) {
         list = int(i);
       }
     }
@@ -687,7 +761,7 @@ TriMesh read_ply(const std::string& data, const std::string& path) {
       Vec3 p = Vec3::Zero();
       for (std::size_t i = 0; i < e.props.size(); ++i) {
         const PlyProperty& prop = e.props[i];
-        if (prop.count_type.empty()) {
+        if (!prop.is_list()) {
           const double v = body.scalar(prop.type);
           for (int a = 0; a < 3; ++a) {
             if (xyz[a] == int(i)) p[a] = v;
@@ -702,14 +776,16 @@ TriMesh read_ply(const std::string& data, const std::string& path) {
           const double v = body.scalar(prop.type);
           if (!keep) continue;
           if (!have_vertices || v < 0 || v >= double(vertex_count) || v != std::floor(v)) {
-            throw_parse(path, body.line(), "face " + std::to_string(r) + ": vertex index " +
-                                               format_number(v) + " is out of range");
+            throw_parse(path, body.line(),
+                        "face " + std::to_string(r) + ": vertex index " + format_number(v) +
+                            " is out of range");
           }
           face.push_back(std::uint32_t(v));
         }
         if (keep) {
           if (face.size() < 3) {
-            throw_parse(path, body.line(), "face " + std::to_string(r) + " has fewer than 3 vertices");
+            throw_parse(path, body.line(),
+                        "face " + std::to_string(r) + " has fewer than 3 vertices");
           }
           add_polygon(m, face);
         }
@@ -756,11 +832,21 @@ void write_mesh(const std::string& path, const TriMesh& mesh, MeshFormat format)
     ::fchmod(fd, mode);
     Sink sink(fd, path);
     switch (format) {
-      case MeshFormat::StlBinary: write_stl_binary(sink, mesh, path); break;
-      case MeshFormat::StlAscii: write_stl_ascii(sink, mesh); break;
-      case MeshFormat::Obj: write_obj(sink, mesh); break;
-      case MeshFormat::Off: write_off(sink, mesh); break;
-      case MeshFormat::Ply: write_ply(sink, mesh); break;
+      case MeshFormat::StlBinary:
+        write_stl_binary(sink, mesh, path);
+        break;
+      case MeshFormat::StlAscii:
+        write_stl_ascii(sink, mesh);
+        break;
+      case MeshFormat::Obj:
+        write_obj(sink, mesh);
+        break;
+      case MeshFormat::Off:
+        write_off(sink, mesh);
+        break;
+      case MeshFormat::Ply:
+        write_ply(sink, mesh);
+        break;
     }
     sink.flush();
     if (::close(fd) != 0) {
@@ -788,10 +874,18 @@ TriMesh read_mesh(const std::string& path) {
   try {
     switch (format_from_path(path)) {
       case MeshFormat::StlBinary:
-      case MeshFormat::StlAscii: ext = "stl"; break;
-      case MeshFormat::Obj: ext = "obj"; break;
-      case MeshFormat::Off: ext = "off"; break;
-      case MeshFormat::Ply: ext = "ply"; break;
+      case MeshFormat::StlAscii:
+        ext = "stl";
+        break;
+      case MeshFormat::Obj:
+        ext = "obj";
+        break;
+      case MeshFormat::Off:
+        ext = "off";
+        break;
+      case MeshFormat::Ply:
+        ext = "ply";
+        break;
     }
   } catch (const Error&) {
     // An unknown extension: recognise the content instead.
@@ -811,7 +905,7 @@ TriMesh read_mesh(const std::string& path) {
     std::uint32_t n;
     std::memcpy(&n, data.data() + 80, 4);
     n = from_little_endian(n);
-    if (data.size() == 84 + 50 * std::size_t(n)) return read_stl_binary(data);
+    if (data.size() == 84 + 50 * std::size_t(n)) return read_stl_binary(data, path);
   }
   const std::size_t first = data.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && lower(data.substr(first, 5)) == "solid") {

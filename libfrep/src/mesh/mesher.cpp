@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -33,13 +34,15 @@ namespace frep::mesh {
 
 namespace {
 
-constexpr int kLeafCells = 8;          // octree leaf side, in cells
-constexpr std::size_t kMinItems = 1024;  // octree boxes handed to the threads, at least
-constexpr double kEdgeMin = 1e-3;      // crossings stay this far (in edge lengths) from corners
-constexpr int kRefineSteps = 6;        // Illinois steps per crossing
-// Peak bytes per surface cell: about 4.5 triangles and 2.3 vertices per cell, each held in a
-// thread's piece, in the merged mesh and in the welding table (measured on spheres and boxes).
-constexpr double kBytesPerSurfaceCell = 330.0;
+constexpr int kLeafCells = 8;                 // octree leaf side, in cells
+constexpr std::size_t kMinItems = 128;        // octree boxes handed to the threads, at least
+constexpr std::size_t kEstimateBoxes = 4096;  // octree boxes counted for the memory estimate
+constexpr double kEdgeMin = 1e-3;  // crossings stay this far (in edge lengths) from corners
+constexpr int kRefineSteps = 6;    // Illinois steps per crossing
+// Peak bytes per surface cell: about 6 triangles and 3 vertices per cell (8 and 4 where a
+// face is parallel to the grid), held in a thread's piece and in the merged mesh. Calibrated
+// against the peak resident size on spheres, tori and boxes.
+constexpr double kBytesPerSurfaceCell = 380.0;
 
 // ---- marching-tetrahedra table -----------------------------------------------------------------
 
@@ -68,7 +71,9 @@ struct TetFace {
 
 using TetTable = std::array<std::array<TetFace, 16>, 6>;
 
-Vec3 corner_offset(int c) { return Vec3(c & 1, (c >> 1) & 1, (c >> 2) & 1); }
+Vec3 corner_offset(int c) {
+  return Vec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+}
 
 // Built once from the geometry of the unit cube, so the orientation of every entry is derived
 // rather than typed: the face normal must point from the inside corners to the outside ones.
@@ -193,8 +198,8 @@ struct Grid {
   double coord(int axis, int i) const { return origin[axis] + h * double(i); }
   Vec3 point(int i, int j, int k) const { return {coord(0, i), coord(1, j), coord(2, k)}; }
   std::uint64_t point_index(int i, int j, int k) const {
-    return std::uint64_t(i) +
-           std::uint64_t(n[0] + 1) * (std::uint64_t(j) + std::uint64_t(n[1] + 1) * std::uint64_t(k));
+    return std::uint64_t(i) + std::uint64_t(n[0] + 1) *
+                                  (std::uint64_t(j) + std::uint64_t(n[1] + 1) * std::uint64_t(k));
   }
   bool on_boundary(int i, int j, int k) const {
     return i == 0 || j == 0 || k == 0 || i == n[0] || j == n[1] || k == n[2];
@@ -214,9 +219,12 @@ enum class Status { Outside, Inside, Crossed };
 // A thread's result for one work item: vertices keyed by their grid edge, triangles indexing
 // into them.
 struct Piece {
-  std::vector<std::uint64_t> keys;
   std::vector<Vec3> positions;
   std::vector<Triangle> triangles;
+  /// The vertices on the item's faces, which neighbouring items may share: local ids in
+  /// increasing order, and their edge keys.
+  std::vector<std::uint32_t> shared;
+  std::vector<std::uint64_t> shared_keys;
 };
 
 // Thrown inside a worker when another one failed, so it unwinds without reporting.
@@ -228,12 +236,23 @@ struct Context {
   const std::atomic<bool>* cancel = nullptr;
   std::atomic<bool>* stop = nullptr;
   double margin = 0;  // an interval must clear 0 by this much to prove a box
+  Box3 clip;          // the region asked for: a solid it cuts is capped on its faces
 
   void poll() const {
     if (cancel && cancel->load(std::memory_order_relaxed)) {
       throw Error(ErrorCode::Cancelled, "mesh_shape", "mesh_shape: cancelled");
     }
     if (stop && stop->load(std::memory_order_relaxed)) throw Abort{};
+  }
+
+  /// Where the segment from `a` (inside the clip box) to `b` leaves it, as a parameter in (0, 1].
+  double exit_parameter(const Vec3& a, const Vec3& b) const {
+    double t = 1;
+    for (int k = 0; k < 3; ++k) {
+      if (b[k] < clip.lo[k]) t = std::min(t, (clip.lo[k] - a[k]) / (b[k] - a[k]));
+      if (b[k] > clip.hi[k]) t = std::min(t, (clip.hi[k] - a[k]) / (b[k] - a[k]));
+    }
+    return std::max(t, 0.0);
   }
 
   bool touches_boundary(const OctBox& b) const {
@@ -288,7 +307,7 @@ struct Context {
 struct Crossing {
   Vec3 a, b;
   double fa = 0, fb = 0;
-  bool midpoint = false;  // b is forced outside but the field is negative there: no root
+  double t_max = 1;  // where the edge leaves the region (b in the forced-outside layer), else 1
 };
 
 class Worker {
@@ -299,6 +318,7 @@ class Worker {
 
   Piece run(const OctBox& item) {
     piece_ = Piece{};
+    item_ = item;
     crossings_.clear();
     quads_.clear();
     map_.reset(1024);
@@ -354,8 +374,7 @@ class Worker {
     for (int k = 0; k < m2; ++k) {
       for (int j = 0; j < m1; ++j) {
         for (int i = 0; i < m0; ++i, ++p) {
-          const bool in =
-              values_[p] < 0 && !g.on_boundary(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k);
+          const bool in = values_[p] < 0 && !g.on_boundary(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k);
           inside_[p] = in ? 1 : 0;
           any_inside |= inside_[p];
         }
@@ -404,20 +423,31 @@ class Worker {
               k = cell[2] + ((e.lo >> 2) & 1);
     const std::uint64_t key = (g.point_index(i, j, k) << 3) | unsigned(e.hi ^ e.lo);
     bool inserted = false;
-    const auto id = map_.find_or_insert(key, std::uint32_t(piece_.keys.size()), inserted);
+    const auto id = map_.find_or_insert(key, std::uint32_t(crossings_.size()), inserted);
     if (!inserted) return id;
-    piece_.keys.push_back(key);
     const int d = e.hi ^ e.lo;
+    // Only an edge lying in a face plane of the item can belong to another item's cells.
+    const std::array<int, 3> at = {i, j, k};
+    for (int a = 0; a < 3; ++a) {
+      if (((d >> a) & 1) == 0 && (at[a] == item_.lo[a] || at[a] == item_.hi[a])) {
+        piece_.shared.push_back(id);
+        piece_.shared_keys.push_back(key);
+        break;
+      }
+    }
     const Vec3 p_lo = g.point(i, j, k);
     const Vec3 p_hi = g.point(i + (d & 1), j + ((d >> 1) & 1), k + ((d >> 2) & 1));
     const double f_lo = values_[base + offset[e.lo]], f_hi = values_[base + offset[e.hi]];
     Crossing c;
     if ((mask >> e.lo) & 1) {
-      c = {p_lo, p_hi, f_lo, f_hi, false};
+      c = {p_lo, p_hi, f_lo, f_hi, 1.0};
     } else {
-      c = {p_hi, p_lo, f_hi, f_lo, false};
+      c = {p_hi, p_lo, f_hi, f_lo, 1.0};
     }
-    c.midpoint = c.fb < 0;  // only a forced boundary point is outside with a negative field
+    if (ctx_.grid.on_boundary(i, j, k) ||
+        ctx_.grid.on_boundary(i + (d & 1), j + ((d >> 1) & 1), k + ((d >> 2) & 1))) {
+      c.t_max = ctx_.exit_parameter(c.a, c.b);
+    }
     crossings_.push_back(c);
     return id;
   }
@@ -434,7 +464,13 @@ class Worker {
     for (std::size_t q = 0; q < n; ++q) {
       f_lo[q] = crossings_[q].fa;
       f_hi[q] = crossings_[q].fb;
-      if (!crossings_[q].midpoint) active.push_back(std::uint32_t(q));
+      if (crossings_[q].fb < 0) {
+        t_out[q] = crossings_[q].t_max;  // forced outside, field negative: only the cut is here
+      } else if (f_hi[q] == 0) {
+        t_out[q] = 1.0;  // the root is the outside end itself; a secant would never get there
+      } else {
+        active.push_back(std::uint32_t(q));
+      }
     }
     const auto estimate = [&](std::size_t q) {
       const double t = t_lo[q] - f_lo[q] * (t_hi[q] - t_lo[q]) / (f_hi[q] - f_lo[q]);
@@ -487,7 +523,8 @@ class Worker {
     for (std::uint32_t q : active) t_out[q] = estimate(q);
     for (std::size_t q = 0; q < n; ++q) {
       // Clamped away from the corners so no triangle collapses to a line.
-      const double t = std::clamp(t_out[q], kEdgeMin, 1.0 - kEdgeMin);
+      const double t =
+          std::clamp(std::min(t_out[q], crossings_[q].t_max), kEdgeMin, 1.0 - kEdgeMin);
       piece_.positions[q] = crossings_[q].a + t * (crossings_[q].b - crossings_[q].a);
     }
   }
@@ -509,8 +546,8 @@ class Worker {
 
   [[noreturn]] static void throw_nan(const Vec3& p) {
     std::ostringstream s;
-    s << "mesh_shape: the field is NaN at (" << format_number(p.x()) << ", "
-      << format_number(p.y()) << ", " << format_number(p.z()) << ")";
+    s << "mesh_shape: the field is NaN at (" << format_number(p.x()) << ", " << format_number(p.y())
+      << ", " << format_number(p.z()) << ")";
     throw Error(ErrorCode::Evaluation, "field", s.str());
   }
 
@@ -518,6 +555,7 @@ class Worker {
   field::IntervalEvaluator ie_;
   field::BatchEvaluator be_;
   Piece piece_;
+  OctBox item_;
   KeyMap map_;
   std::vector<Crossing> crossings_;
   std::vector<std::array<std::uint32_t, 4>> quads_;
@@ -541,7 +579,8 @@ double round_up_2(double v) {
   return std::ceil(v / p) * p;
 }
 
-Grid make_grid(const model::Shape& shape, const MeshOptions& options) {
+// Also gives the box a solid is cut to where it reaches the grid's forced-outside layer.
+Grid make_grid(const model::Shape& shape, const MeshOptions& options, Box3& clip) {
   if (std::isnan(options.resolution) || std::isinf(options.resolution)) {
     throw_out_of_range("mesh_shape", "resolution", options.resolution,
                        "a finite number of mm (<= 0 picks one automatically)");
@@ -571,8 +610,11 @@ Grid make_grid(const model::Shape& shape, const MeshOptions& options) {
                 "mesh_shape: region " + box_text(region) + " is too thin to pick a resolution");
   }
   // The shape's own bounds get two spare cells per side so its surface never meets the
-  // forced-outside layer.
-  if (!given) region = region.expanded(2 * h);
+  // forced-outside layer. A given region gets half a cell: the forced layer then lies half a
+  // cell outside it, and a solid it cuts is capped on the region's faces, where the crossings
+  // between that layer and the first inner grid plane fall.
+  if (given) clip = region;
+  region = region.expanded(given ? 0.5 * h : 2 * h);
 
   Grid g;
   g.h = h;
@@ -582,8 +624,8 @@ Grid make_grid(const model::Shape& shape, const MeshOptions& options) {
     const double cells = std::max(1.0, std::ceil(region.size()[a] / h - 1e-9));
     points *= cells + 1;
     if (cells > (1 << 28) || points > std::pow(2.0, 60)) {
-      const double fit = round_up_2(h * std::max(cells / double(1 << 28),
-                                                 std::cbrt(points / std::pow(2.0, 60))));
+      const double fit =
+          round_up_2(h * std::max(cells / double(1 << 28), std::cbrt(points / std::pow(2.0, 60))));
       throw Error(ErrorCode::InvalidParameter, "resolution",
                   "mesh_shape: resolution " + format_number(h) + " makes a grid too large for " +
                       box_text(region) + "; use resolution >= " + format_number(fit));
@@ -592,14 +634,76 @@ Grid make_grid(const model::Shape& shape, const MeshOptions& options) {
   }
   // Centred on the region, so a symmetric shape in a symmetric region meshes symmetrically.
   for (int a = 0; a < 3; ++a) g.origin[a] = region.center()[a] - 0.5 * h * g.n[a];
+  if (!given) {
+    // Bounds too tight for the solid would still give a closed mesh, cut half a cell inside
+    // the grid's outer layer.
+    for (int a = 0; a < 3; ++a) {
+      clip.lo[a] = g.coord(a, 0) + 0.5 * h;
+      clip.hi[a] = g.coord(a, g.n[a]) - 0.5 * h;
+    }
+  }
   return g;
+}
+
+// Runs body(thread, i) for every i < count on `threads` threads, the caller being thread 0;
+// the caller calls tick(items done) between its items and while it waits for the others.
+// The first failure stops everyone and is rethrown; a cancel is checked as items finish.
+template <typename Body, typename Tick>
+void parallel_for(unsigned threads, std::size_t count, std::atomic<bool>& stop, const Context& ctx,
+                  Body&& body, Tick&& tick) {
+  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<unsigned> running{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  const auto work = [&](unsigned t) {
+    try {
+      for (std::size_t i; !stop.load() && (i = next.fetch_add(1)) < count;) {
+        body(t, i);
+        done.fetch_add(1);
+        if (t == 0) tick(done.load());
+      }
+    } catch (const Abort&) {
+    } catch (...) {
+      std::lock_guard lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      stop.store(true);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) {
+    running.fetch_add(1);
+    try {
+      pool.emplace_back([&, t] {
+        work(t);
+        running.fetch_sub(1);
+      });
+    } catch (...) {
+      running.fetch_sub(1);  // no thread: the others take its share
+      break;
+    }
+  }
+  work(0);
+  while (running.load() > 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (ctx.cancel && ctx.cancel->load()) stop.store(true);
+    try {
+      tick(done.load());
+    } catch (...) {
+      std::lock_guard lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      stop.store(true);
+    }
+  }
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  ctx.poll();  // a cancel seen only while waiting
 }
 
 }  // namespace
 
 TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   Context ctx;
-  ctx.grid = make_grid(shape, options);
+  ctx.grid = make_grid(shape, options, ctx.clip);
   ctx.tape = field::compile(shape);
   ctx.cancel = options.cancel;
   std::atomic<bool> stop{false};
@@ -614,36 +718,44 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   };
   report(0.0);
 
-  // Breadth-first from the root until there are enough boxes to share among threads (or the
-  // boxes are leaves); this level also gives the memory estimate.
-  Worker main_worker(ctx);
+  // Breadth-first from the root. The first level with kMinItems boxes is cut into work items
+  // (a fixed split, whatever the thread count, so the output is too); the level with
+  // kEstimateBoxes boxes gives the memory estimate.
+  unsigned threads = options.threads > 0 ? unsigned(options.threads)
+                                         : std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::unique_ptr<Worker>> workers;
+  workers.push_back(std::make_unique<Worker>(ctx));
+  field::IntervalEvaluator& ie = workers[0]->interval();
   OctBox root;
   root.hi = g.n;
   root.size = kLeafCells;
   while (root.size < std::max({g.n[0], g.n[1], g.n[2]})) root.size *= 2;
-  const Status root_status = ctx.classify(main_worker.interval(), root);
-  if (root_status == Status::Outside) {
-    throw Error(ErrorCode::InvalidParameter, "region",
-                "mesh_shape: no surface in the region: the field is positive everywhere in it");
-  }
+  const Status root_status = ctx.classify(ie, root);
+  const auto no_surface = [] {
+    return Error(ErrorCode::InvalidParameter, "region",
+                 "mesh_shape: no surface in the region: the field is positive everywhere in it");
+  };
+  if (root_status == Status::Outside) throw no_surface();
   root.inside = root_status == Status::Inside;
-  std::vector<OctBox> items = {root};
-  while (items.size() < kMinItems && items.front().size > kLeafCells) {
+  std::vector<OctBox> level = {root}, items;
+  for (;;) {
+    const bool leaves = level.front().size <= kLeafCells;
+    if (items.empty() && (level.size() >= kMinItems || leaves)) items = level;
+    if (level.size() >= kEstimateBoxes || leaves) break;
     ctx.poll();
     std::vector<OctBox> next;
-    next.reserve(items.size() * 8);
-    for (const OctBox& b : items) ctx.split(main_worker.interval(), b, next);
-    items = std::move(next);
-    if (items.empty()) {
-      throw Error(ErrorCode::InvalidParameter, "region",
-                  "mesh_shape: no surface in the region: the field is positive everywhere in it");
-    }
+    next.reserve(level.size() * 8);
+    for (const OctBox& b : level) ctx.split(ie, b, next);
+    if (next.empty()) throw no_surface();
+    level = std::move(next);
   }
-  const double side = std::min(items.front().size, std::max({g.n[0], g.n[1], g.n[2]}));
-  const double surface_cells = double(items.size()) * side * side;
+  // A surface crossing N boxes of side s cells crosses about N s² cells.
+  const double side = std::min(level.front().size, std::max({g.n[0], g.n[1], g.n[2]}));
+  const double surface_cells = double(level.size()) * side * side;
   const double bytes = surface_cells * kBytesPerSurfaceCell;
   if (bytes > double(options.memory_limit)) {
-    const double fit = round_up_2(g.h * std::sqrt(bytes / double(options.memory_limit)));
+    // Surface cells grow as 1/h²; 10% spare for the estimate's own granularity.
+    const double fit = round_up_2(1.1 * g.h * std::sqrt(bytes / double(options.memory_limit)));
     std::ostringstream s;
     s << "mesh_shape: resolution " << format_number(g.h) << " needs about "
       << format_number(std::ceil(bytes / 1048576.0)) << " MB (about "
@@ -652,96 +764,78 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
       << " MB; use resolution >= " << format_number(fit);
     throw Error(ErrorCode::InvalidParameter, "resolution", s.str());
   }
+  level = {};
   report(0.02);
 
-  // Workers take items in any order but store each piece at its item's index, so the merge
-  // below sees the same sequence for any number of threads.
-  unsigned threads = options.threads > 0 ? unsigned(options.threads)
-                                         : std::max(1u, std::thread::hardware_concurrency());
   threads = unsigned(std::min<std::size_t>(threads, items.size()));
+  for (unsigned t = 1; t < threads; ++t) workers.push_back(std::make_unique<Worker>(ctx));
+  // Pieces are stored at their item's index, so the merge sees one order for any threads.
   std::vector<Piece> pieces(items.size());
-  std::atomic<std::size_t> next_item{0}, done{0};
-  std::mutex failure_mutex;
-  std::exception_ptr failure;
-  const auto work = [&](Worker& w, bool caller) {
-    try {
-      for (std::size_t i; !stop.load() && (i = next_item.fetch_add(1)) < items.size();) {
-        pieces[i] = w.run(items[i]);
-        const std::size_t d = done.fetch_add(1) + 1;
-        if (caller) report(0.02 + 0.88 * double(d) / double(items.size()));
-      }
-    } catch (const Abort&) {
-    } catch (...) {
-      std::lock_guard lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      stop.store(true);
-    }
-  };
-  {
-    std::vector<std::thread> pool;
-    std::atomic<unsigned> finished{0};
-    try {
-      for (unsigned t = 1; t < threads; ++t) {
-        pool.emplace_back([&] {
-          Worker w(ctx);
-          work(w, false);
-          finished.fetch_add(1);
-        });
-      }
-    } catch (...) {
-      // Could not start a thread: the ones started still finish the job.
-      threads = unsigned(pool.size()) + 1;
-    }
-    work(main_worker, true);
-    // The caller keeps reporting while the other threads finish their last items.
-    while (finished.load() + 1 < threads && !stop.load()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      if (options.cancel && options.cancel->load()) stop.store(true);
-      report(0.02 + 0.88 * double(done.load()) / double(items.size()));
-    }
-    for (std::thread& t : pool) t.join();
-  }
-  if (failure) std::rethrow_exception(failure);
-  ctx.poll();  // a cancel seen only by the waiting loop above
+  parallel_for(
+      threads, items.size(), stop, ctx,
+      [&](unsigned t, std::size_t i) { pieces[i] = workers[t]->run(items[i]); },
+      [&](std::size_t done) { report(0.02 + 0.88 * double(done) / double(items.size())); });
 
-  // Weld: each grid edge becomes one vertex, numbered by first use in item order.
-  std::size_t local_vertices = 0, triangle_count = 0;
+  // Weld, first pass (serial, only vertices on item faces): a shared edge keeps the number it
+  // got in the first piece that has it; the other vertices are numbered in piece order.
+  std::size_t shared = 0, triangle_count = 0;
   for (const Piece& p : pieces) {
-    local_vertices += p.keys.size();
+    shared += p.shared.size();
     triangle_count += p.triangles.size();
   }
   if (triangle_count == 0) {
     throw Error(ErrorCode::InvalidParameter, "region",
                 "mesh_shape: no surface in the region: the field is positive at every grid point");
   }
-  if (local_vertices >= std::numeric_limits<std::uint32_t>::max()) {
-    throw Error(ErrorCode::InvalidParameter, "resolution",
-                "mesh_shape: resolution " + format_number(g.h) +
-                    " gives more than 2^32 vertices; use a coarser resolution");
+  std::vector<std::size_t> vertex_base(pieces.size() + 1, 0), triangle_base(pieces.size() + 1, 0);
+  std::vector<std::vector<std::uint32_t>> shared_index(pieces.size());
+  {
+    KeyMap weld(shared);
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+      const Piece& p = pieces[i];
+      std::size_t repeats = 0;
+      shared_index[i].resize(p.shared.size());
+      for (std::size_t j = 0; j < p.shared.size(); ++j) {
+        const std::size_t fresh = vertex_base[i] + p.shared[j] - repeats;
+        bool inserted = false;
+        shared_index[i][j] = weld.find_or_insert(p.shared_keys[j], std::uint32_t(fresh), inserted);
+        if (!inserted) ++repeats;
+      }
+      vertex_base[i + 1] = vertex_base[i] + p.positions.size() - repeats;
+      triangle_base[i + 1] = triangle_base[i] + p.triangles.size();
+      if (vertex_base[i + 1] >= std::numeric_limits<std::uint32_t>::max()) {
+        throw Error(ErrorCode::InvalidParameter, "resolution",
+                    "mesh_shape: resolution " + format_number(g.h) +
+                        " gives more than 2^32 vertices; use a coarser resolution");
+      }
+    }
   }
+  report(0.92);
+
+  // Second pass (parallel, by piece): copy positions and renumber triangles into place.
   TriMesh mesh;
-  mesh.triangles.reserve(triangle_count);
-  mesh.vertices.reserve(local_vertices);
-  KeyMap weld(local_vertices);
-  std::vector<std::uint32_t> remap;
-  for (std::size_t i = 0; i < pieces.size(); ++i) {
-    Piece& p = pieces[i];
-    remap.resize(p.keys.size());
-    for (std::size_t v = 0; v < p.keys.size(); ++v) {
-      bool inserted = false;
-      remap[v] = weld.find_or_insert(p.keys[v], std::uint32_t(mesh.vertices.size()), inserted);
-      if (inserted) mesh.vertices.push_back(p.positions[v]);
-    }
-    for (const Triangle& t : p.triangles) {
-      mesh.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
-    }
-    p = Piece{};  // give the memory back as the mesh grows
-    if (i % 64 == 0) {
-      ctx.poll();
-      report(0.9 + 0.1 * double(i) / double(pieces.size()));
-    }
-  }
-  mesh.vertices.shrink_to_fit();
+  mesh.vertices.resize(vertex_base.back());
+  mesh.triangles.resize(triangle_base.back());
+  parallel_for(
+      threads, pieces.size(), stop, ctx,
+      [&](unsigned, std::size_t i) {
+        Piece& p = pieces[i];
+        std::vector<std::uint32_t> remap(p.positions.size());
+        std::size_t next = vertex_base[i], j = 0;
+        for (std::size_t v = 0; v < p.positions.size(); ++v) {
+          if (j < p.shared.size() && p.shared[j] == v) {
+            remap[v] = shared_index[i][j++];
+            if (remap[v] != next) continue;  // welded to an earlier piece's vertex
+          } else {
+            remap[v] = std::uint32_t(next);
+          }
+          mesh.vertices[next++] = p.positions[v];
+        }
+        Triangle* out = mesh.triangles.data() + triangle_base[i];
+        for (const Triangle& t : p.triangles) *out++ = {remap[t[0]], remap[t[1]], remap[t[2]]};
+        p = Piece{};
+      },
+      [&](std::size_t done) { report(0.92 + 0.08 * double(done) / double(pieces.size())); });
   report(1.0);
   return mesh;
 }

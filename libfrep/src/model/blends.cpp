@@ -39,8 +39,7 @@ Shape round(NodeKind kind, const char* owner, const Shape& a, const Shape& b, do
 Shape super_elliptic_union(const Shape& a, const Shape& b, double d1, double d2, double t) {
   return super_elliptic(NodeKind::SuperEllipticUnion, "super_elliptic_union", a, b, d1, d2, t);
 }
-Shape super_elliptic_intersection(const Shape& a, const Shape& b, double d1, double d2,
-                                  double t) {
+Shape super_elliptic_intersection(const Shape& a, const Shape& b, double d1, double d2, double t) {
   return super_elliptic(NodeKind::SuperEllipticIntersection, "super_elliptic_intersection", a, b,
                         d1, d2, t);
 }
@@ -48,8 +47,8 @@ Shape displacement_union(const Shape& a, const Shape& b, double a0, double a1, d
   return displacement(NodeKind::DisplacementUnion, "displacement_union", a, b, a0, a1, a2);
 }
 Shape displacement_intersection(const Shape& a, const Shape& b, double a0, double a1, double a2) {
-  return displacement(NodeKind::DisplacementIntersection, "displacement_intersection", a, b, a0,
-                      a1, a2);
+  return displacement(NodeKind::DisplacementIntersection, "displacement_intersection", a, b, a0, a1,
+                      a2);
 }
 Shape round_union(const Shape& a, const Shape& b, double r) {
   return round(NodeKind::RoundUnion, "round_union", a, b, r);

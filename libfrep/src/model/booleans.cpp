@@ -17,12 +17,18 @@ Shape nary(NodeKind kind, const std::vector<Shape>& shapes, std::size_t min_coun
 
 }  // namespace
 
-Shape unite(const std::vector<Shape>& shapes) { return nary(NodeKind::Union, shapes, 1); }
+Shape unite(const std::vector<Shape>& shapes) {
+  return nary(NodeKind::Union, shapes, 1);
+}
 Shape intersect(const std::vector<Shape>& shapes) {
   return nary(NodeKind::Intersection, shapes, 1);
 }
-Shape subtract(const std::vector<Shape>& shapes) { return nary(NodeKind::Difference, shapes, 2); }
-Shape r_unite(const std::vector<Shape>& shapes) { return nary(NodeKind::RUnion, shapes, 1); }
+Shape subtract(const std::vector<Shape>& shapes) {
+  return nary(NodeKind::Difference, shapes, 2);
+}
+Shape r_unite(const std::vector<Shape>& shapes) {
+  return nary(NodeKind::RUnion, shapes, 1);
+}
 Shape r_intersect(const std::vector<Shape>& shapes) {
   return nary(NodeKind::RIntersection, shapes, 1);
 }

@@ -21,74 +21,131 @@ struct ExprNode {
 
 namespace {
 
-bool is_unary(ExprOp op) { return int(op) >= int(ExprOp::Neg) && int(op) < int(ExprOp::Add); }
-bool is_binary(ExprOp op) { return int(op) >= int(ExprOp::Add); }
+bool is_unary(ExprOp op) {
+  return int(op) >= int(ExprOp::Neg) && int(op) < int(ExprOp::Add);
+}
+bool is_binary(ExprOp op) {
+  return int(op) >= int(ExprOp::Add);
+}
 
 double apply_unary(ExprOp op, double a) {
   switch (op) {
-    case ExprOp::Neg: return -a;
-    case ExprOp::Abs: return std::abs(a);
-    case ExprOp::Sqrt: return std::sqrt(a);
-    case ExprOp::Square: return a * a;
-    case ExprOp::Sin: return std::sin(a);
-    case ExprOp::Cos: return std::cos(a);
-    case ExprOp::Tan: return std::tan(a);
-    case ExprOp::Asin: return std::asin(a);
-    case ExprOp::Acos: return std::acos(a);
-    case ExprOp::Atan: return std::atan(a);
-    case ExprOp::Exp: return std::exp(a);
-    case ExprOp::Log: return std::log(a);
-    case ExprOp::Floor: return std::floor(a);
-    case ExprOp::Ceil: return std::ceil(a);
-    case ExprOp::Round: return std::round(a);
-    case ExprOp::Sign: return a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0);
-    default: return 0;
+    case ExprOp::Neg:
+      return -a;
+    case ExprOp::Abs:
+      return std::abs(a);
+    case ExprOp::Sqrt:
+      return std::sqrt(a);
+    case ExprOp::Square:
+      return a * a;
+    case ExprOp::Sin:
+      return std::sin(a);
+    case ExprOp::Cos:
+      return std::cos(a);
+    case ExprOp::Tan:
+      return std::tan(a);
+    case ExprOp::Asin:
+      return std::asin(a);
+    case ExprOp::Acos:
+      return std::acos(a);
+    case ExprOp::Atan:
+      return std::atan(a);
+    case ExprOp::Exp:
+      return std::exp(a);
+    case ExprOp::Log:
+      return std::log(a);
+    case ExprOp::Floor:
+      return std::floor(a);
+    case ExprOp::Ceil:
+      return std::ceil(a);
+    case ExprOp::Round:
+      return std::round(a);
+    case ExprOp::Sign:
+      return a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0);
+    default:
+      return 0;
   }
 }
 
 double apply_binary(ExprOp op, double a, double b) {
   switch (op) {
-    case ExprOp::Add: return a + b;
-    case ExprOp::Sub: return a - b;
-    case ExprOp::Mul: return a * b;
-    case ExprOp::Div: return a / b;
-    case ExprOp::Pow: return std::pow(a, b);
-    case ExprOp::Min: return std::min(a, b);
-    case ExprOp::Max: return std::max(a, b);
-    case ExprOp::Atan2: return std::atan2(a, b);
-    case ExprOp::Mod: return a - b * std::floor(a / b);
-    default: return 0;
+    case ExprOp::Add:
+      return a + b;
+    case ExprOp::Sub:
+      return a - b;
+    case ExprOp::Mul:
+      return a * b;
+    case ExprOp::Div:
+      return a / b;
+    case ExprOp::Pow:
+      return std::pow(a, b);
+    case ExprOp::Min:
+      return std::min(a, b);
+    case ExprOp::Max:
+      return std::max(a, b);
+    case ExprOp::Atan2:
+      return std::atan2(a, b);
+    case ExprOp::Mod:
+      return a - b * std::floor(a / b);
+    default:
+      return 0;
   }
 }
 
 const char* op_spelling(ExprOp op) {
   switch (op) {
-    case ExprOp::Neg: return "-";
-    case ExprOp::Abs: return "abs";
-    case ExprOp::Sqrt: return "sqrt";
-    case ExprOp::Square: return "square";
-    case ExprOp::Sin: return "sin";
-    case ExprOp::Cos: return "cos";
-    case ExprOp::Tan: return "tan";
-    case ExprOp::Asin: return "asin";
-    case ExprOp::Acos: return "acos";
-    case ExprOp::Atan: return "atan";
-    case ExprOp::Exp: return "exp";
-    case ExprOp::Log: return "log";
-    case ExprOp::Floor: return "floor";
-    case ExprOp::Ceil: return "ceil";
-    case ExprOp::Round: return "round";
-    case ExprOp::Sign: return "sign";
-    case ExprOp::Add: return "+";
-    case ExprOp::Sub: return "-";
-    case ExprOp::Mul: return "*";
-    case ExprOp::Div: return "/";
-    case ExprOp::Pow: return "pow";
-    case ExprOp::Min: return "min";
-    case ExprOp::Max: return "max";
-    case ExprOp::Atan2: return "atan2";
-    case ExprOp::Mod: return "mod";
-    default: return "?";
+    case ExprOp::Neg:
+      return "-";
+    case ExprOp::Abs:
+      return "abs";
+    case ExprOp::Sqrt:
+      return "sqrt";
+    case ExprOp::Square:
+      return "square";
+    case ExprOp::Sin:
+      return "sin";
+    case ExprOp::Cos:
+      return "cos";
+    case ExprOp::Tan:
+      return "tan";
+    case ExprOp::Asin:
+      return "asin";
+    case ExprOp::Acos:
+      return "acos";
+    case ExprOp::Atan:
+      return "atan";
+    case ExprOp::Exp:
+      return "exp";
+    case ExprOp::Log:
+      return "log";
+    case ExprOp::Floor:
+      return "floor";
+    case ExprOp::Ceil:
+      return "ceil";
+    case ExprOp::Round:
+      return "round";
+    case ExprOp::Sign:
+      return "sign";
+    case ExprOp::Add:
+      return "+";
+    case ExprOp::Sub:
+      return "-";
+    case ExprOp::Mul:
+      return "*";
+    case ExprOp::Div:
+      return "/";
+    case ExprOp::Pow:
+      return "pow";
+    case ExprOp::Min:
+      return "min";
+    case ExprOp::Max:
+      return "max";
+    case ExprOp::Atan2:
+      return "atan2";
+    case ExprOp::Mod:
+      return "mod";
+    default:
+      return "?";
   }
 }
 
@@ -96,11 +153,15 @@ const char* op_spelling(ExprOp op) {
 int precedence(ExprOp op) {
   switch (op) {
     case ExprOp::Add:
-    case ExprOp::Sub: return 1;
+    case ExprOp::Sub:
+      return 1;
     case ExprOp::Mul:
-    case ExprOp::Div: return 2;
-    case ExprOp::Neg: return 3;
-    default: return 4;
+    case ExprOp::Div:
+      return 2;
+    case ExprOp::Neg:
+      return 3;
+    default:
+      return 4;
   }
 }
 
@@ -149,27 +210,44 @@ Expr Expr::binary(ExprOp op, const Expr& a, const Expr& b) {
   return Expr(std::shared_ptr<const ExprNode>(std::move(n)));
 }
 
-ExprOp Expr::op() const { return node_->op; }
-double Expr::value() const { return node_->value; }
-const std::string& Expr::name() const { return node_->name; }
-Var Expr::variable() const { return node_->variable; }
-int Expr::arity() const { return int(node_->args.size()); }
-const Expr& Expr::arg(int i) const { return node_->args.at(std::size_t(i)); }
+ExprOp Expr::op() const {
+  return node_->op;
+}
+double Expr::value() const {
+  return node_->value;
+}
+const std::string& Expr::name() const {
+  return node_->name;
+}
+Var Expr::variable() const {
+  return node_->variable;
+}
+int Expr::arity() const {
+  return int(node_->args.size());
+}
+const Expr& Expr::arg(int i) const {
+  return node_->args.at(std::size_t(i));
+}
 
 double evaluate(const Expr& e, double x, double y, double z) {
   switch (e.op()) {
     case ExprOp::Const:
-    case ExprOp::Param: return e.value();
+    case ExprOp::Param:
+      return e.value();
     case ExprOp::Var:
       switch (e.variable()) {
         case Var::X:
-        case Var::U: return x;
+        case Var::U:
+          return x;
         case Var::Y:
-        case Var::V: return y;
-        case Var::Z: return z;
+        case Var::V:
+          return y;
+        case Var::Z:
+          return z;
       }
       return 0;
-    default: break;
+    default:
+      break;
   }
   if (e.arity() == 1) return apply_unary(e.op(), evaluate(e.arg(0), x, y, z));
   return apply_binary(e.op(), evaluate(e.arg(0), x, y, z), evaluate(e.arg(1), x, y, z));
@@ -192,7 +270,8 @@ Expr bind_memo(const Expr& e, const std::map<std::string, double>& values,
   } else if (e.arity() == 1) {
     out = Expr::unary(e.op(), bind_memo(e.arg(0), values, memo));
   } else if (e.arity() == 2) {
-    out = Expr::binary(e.op(), bind_memo(e.arg(0), values, memo), bind_memo(e.arg(1), values, memo));
+    out =
+        Expr::binary(e.op(), bind_memo(e.arg(0), values, memo), bind_memo(e.arg(1), values, memo));
   }
   memo.emplace(e.id(), out);
   return out;
@@ -208,10 +287,14 @@ bool equal(const Expr& a, const Expr& b) {
   if (a.id() == b.id()) return true;
   if (a.op() != b.op() || a.arity() != b.arity()) return false;
   switch (a.op()) {
-    case ExprOp::Const: return a.value() == b.value();
-    case ExprOp::Param: return a.name() == b.name() && a.value() == b.value();
-    case ExprOp::Var: return a.variable() == b.variable();
-    default: break;
+    case ExprOp::Const:
+      return a.value() == b.value();
+    case ExprOp::Param:
+      return a.name() == b.name() && a.value() == b.value();
+    case ExprOp::Var:
+      return a.variable() == b.variable();
+    default:
+      break;
   }
   for (int i = 0; i < a.arity(); ++i)
     if (!equal(a.arg(i), b.arg(i))) return false;
@@ -230,9 +313,14 @@ void print(std::ostream& os, const Expr& e, int parent_prec) {
       }
       return;
     }
-    case ExprOp::Param: os << e.name(); return;
-    case ExprOp::Var: os << "xyzuv"[int(e.variable())]; return;
-    default: break;
+    case ExprOp::Param:
+      os << e.name();
+      return;
+    case ExprOp::Var:
+      os << "xyzuv"[int(e.variable())];
+      return;
+    default:
+      break;
   }
   const int prec = precedence(e.op());
   if (e.op() == ExprOp::Neg) {
@@ -267,33 +355,85 @@ std::string to_string(const Expr& e) {
   return os.str();
 }
 
-Expr param(std::string name, double value) { return Expr::param(std::move(name), value); }
+Expr param(std::string name, double value) {
+  return Expr::param(std::move(name), value);
+}
 
-Expr operator-(const Expr& a) { return Expr::unary(ExprOp::Neg, a); }
-Expr operator+(const Expr& a, const Expr& b) { return Expr::binary(ExprOp::Add, a, b); }
-Expr operator-(const Expr& a, const Expr& b) { return Expr::binary(ExprOp::Sub, a, b); }
-Expr operator*(const Expr& a, const Expr& b) { return Expr::binary(ExprOp::Mul, a, b); }
-Expr operator/(const Expr& a, const Expr& b) { return Expr::binary(ExprOp::Div, a, b); }
+Expr operator-(const Expr& a) {
+  return Expr::unary(ExprOp::Neg, a);
+}
+Expr operator+(const Expr& a, const Expr& b) {
+  return Expr::binary(ExprOp::Add, a, b);
+}
+Expr operator-(const Expr& a, const Expr& b) {
+  return Expr::binary(ExprOp::Sub, a, b);
+}
+Expr operator*(const Expr& a, const Expr& b) {
+  return Expr::binary(ExprOp::Mul, a, b);
+}
+Expr operator/(const Expr& a, const Expr& b) {
+  return Expr::binary(ExprOp::Div, a, b);
+}
 
-Expr abs(const Expr& a) { return Expr::unary(ExprOp::Abs, a); }
-Expr sqrt(const Expr& a) { return Expr::unary(ExprOp::Sqrt, a); }
-Expr square(const Expr& a) { return Expr::unary(ExprOp::Square, a); }
-Expr sin(const Expr& a) { return Expr::unary(ExprOp::Sin, a); }
-Expr cos(const Expr& a) { return Expr::unary(ExprOp::Cos, a); }
-Expr tan(const Expr& a) { return Expr::unary(ExprOp::Tan, a); }
-Expr asin(const Expr& a) { return Expr::unary(ExprOp::Asin, a); }
-Expr acos(const Expr& a) { return Expr::unary(ExprOp::Acos, a); }
-Expr atan(const Expr& a) { return Expr::unary(ExprOp::Atan, a); }
-Expr exp(const Expr& a) { return Expr::unary(ExprOp::Exp, a); }
-Expr log(const Expr& a) { return Expr::unary(ExprOp::Log, a); }
-Expr floor(const Expr& a) { return Expr::unary(ExprOp::Floor, a); }
-Expr ceil(const Expr& a) { return Expr::unary(ExprOp::Ceil, a); }
-Expr round(const Expr& a) { return Expr::unary(ExprOp::Round, a); }
-Expr sign(const Expr& a) { return Expr::unary(ExprOp::Sign, a); }
-Expr pow(const Expr& a, const Expr& b) { return Expr::binary(ExprOp::Pow, a, b); }
-Expr min(const Expr& a, const Expr& b) { return Expr::binary(ExprOp::Min, a, b); }
-Expr max(const Expr& a, const Expr& b) { return Expr::binary(ExprOp::Max, a, b); }
-Expr atan2(const Expr& y, const Expr& x) { return Expr::binary(ExprOp::Atan2, y, x); }
-Expr mod(const Expr& a, const Expr& b) { return Expr::binary(ExprOp::Mod, a, b); }
+Expr abs(const Expr& a) {
+  return Expr::unary(ExprOp::Abs, a);
+}
+Expr sqrt(const Expr& a) {
+  return Expr::unary(ExprOp::Sqrt, a);
+}
+Expr square(const Expr& a) {
+  return Expr::unary(ExprOp::Square, a);
+}
+Expr sin(const Expr& a) {
+  return Expr::unary(ExprOp::Sin, a);
+}
+Expr cos(const Expr& a) {
+  return Expr::unary(ExprOp::Cos, a);
+}
+Expr tan(const Expr& a) {
+  return Expr::unary(ExprOp::Tan, a);
+}
+Expr asin(const Expr& a) {
+  return Expr::unary(ExprOp::Asin, a);
+}
+Expr acos(const Expr& a) {
+  return Expr::unary(ExprOp::Acos, a);
+}
+Expr atan(const Expr& a) {
+  return Expr::unary(ExprOp::Atan, a);
+}
+Expr exp(const Expr& a) {
+  return Expr::unary(ExprOp::Exp, a);
+}
+Expr log(const Expr& a) {
+  return Expr::unary(ExprOp::Log, a);
+}
+Expr floor(const Expr& a) {
+  return Expr::unary(ExprOp::Floor, a);
+}
+Expr ceil(const Expr& a) {
+  return Expr::unary(ExprOp::Ceil, a);
+}
+Expr round(const Expr& a) {
+  return Expr::unary(ExprOp::Round, a);
+}
+Expr sign(const Expr& a) {
+  return Expr::unary(ExprOp::Sign, a);
+}
+Expr pow(const Expr& a, const Expr& b) {
+  return Expr::binary(ExprOp::Pow, a, b);
+}
+Expr min(const Expr& a, const Expr& b) {
+  return Expr::binary(ExprOp::Min, a, b);
+}
+Expr max(const Expr& a, const Expr& b) {
+  return Expr::binary(ExprOp::Max, a, b);
+}
+Expr atan2(const Expr& y, const Expr& x) {
+  return Expr::binary(ExprOp::Atan2, y, x);
+}
+Expr mod(const Expr& a, const Expr& b) {
+  return Expr::binary(ExprOp::Mod, a, b);
+}
 
 }  // namespace frep::model

@@ -19,8 +19,9 @@ constexpr P kTorus[] = {"R", "r"};
 constexpr P kHalfSpace[] = {"nx", "ny", "nz", "d"};
 constexpr P kQuadric[] = {"A", "B", "C", "D", "E", "F", "G", "H", "J", "K"};
 constexpr P kExplicit[] = {"x0", "x1", "y0", "y1", "base"};
-#define FREP_DOMAIN "u0", "u1", "v0", "v1", "periodic_u", "periodic_v", "pole_u0", "pole_u1", \
-                    "pole_v0", "pole_v1", "thickness"
+#define FREP_DOMAIN                                                                               \
+  "u0", "u1", "v0", "v1", "periodic_u", "periodic_v", "pole_u0", "pole_u1", "pole_v0", "pole_v1", \
+      "thickness"
 constexpr P kParametric[] = {FREP_DOMAIN};
 constexpr P kParEllipsoid[] = {FREP_DOMAIN, "r1", "r2", "r3"};
 constexpr P kParCylinder[] = {FREP_DOMAIN, "r1", "r2", "r3"};
@@ -35,15 +36,17 @@ constexpr P kTranslate[] = {"x", "y", "z"};
 constexpr P kRotate[] = {"ax", "ay", "az", "angle"};
 constexpr P kScale[] = {"sx", "sy", "sz"};
 constexpr P kShear[] = {"xy", "xz", "yx", "yz", "zx", "zy"};
-constexpr P kAffine[] = {"m00", "m01", "m02", "m03", "m10", "m11", "m12", "m13",
-                         "m20", "m21", "m22", "m23"};
+constexpr P kAffine[] = {"m00", "m01", "m02", "m03", "m10", "m11",
+                         "m12", "m13", "m20", "m21", "m22", "m23"};
 constexpr P kPolar[] = {"n", "angle"};
 constexpr P kLinear[] = {"n", "dx", "dy", "dz"};
 constexpr P kOffset[] = {"d"};
 constexpr P kShell[] = {"t"};
 constexpr P kHelix[] = {"pitch", "turns"};
 
-constexpr std::span<const P> none() { return std::span<const P>(kNone, 0); }
+constexpr std::span<const P> none() {
+  return std::span<const P>(kNone, 0);
+}
 
 const NodeKindInfo kTable[] = {
     {NodeKind::Sphere, "sphere", kSphere, Arity::Leaf, 0},
@@ -69,11 +72,10 @@ const NodeKindInfo kTable[] = {
     {NodeKind::RIntersection, "r_intersection", none(), Arity::Many, 0},
     {NodeKind::RDifference, "r_difference", none(), Arity::Many, 0},
     {NodeKind::SuperEllipticUnion, "super_elliptic_union", kSuperElliptic, Arity::Two, 0},
-    {NodeKind::SuperEllipticIntersection, "super_elliptic_intersection", kSuperElliptic,
-     Arity::Two, 0},
-    {NodeKind::DisplacementUnion, "displacement_union", kDisplacement, Arity::Two, 0},
-    {NodeKind::DisplacementIntersection, "displacement_intersection", kDisplacement, Arity::Two,
+    {NodeKind::SuperEllipticIntersection, "super_elliptic_intersection", kSuperElliptic, Arity::Two,
      0},
+    {NodeKind::DisplacementUnion, "displacement_union", kDisplacement, Arity::Two, 0},
+    {NodeKind::DisplacementIntersection, "displacement_intersection", kDisplacement, Arity::Two, 0},
     {NodeKind::RoundUnion, "round_union", kRound, Arity::Two, 0},
     {NodeKind::RoundIntersection, "round_intersection", kRound, Arity::Two, 0},
     {NodeKind::RoundDifference, "round_difference", kRound, Arity::Two, 0},
@@ -97,6 +99,8 @@ const NodeKindInfo& info(NodeKind kind) {
   throw std::logic_error("frep: node kind without a table entry");
 }
 
-std::span<const NodeKindInfo> all_kinds() { return kTable; }
+std::span<const NodeKindInfo> all_kinds() {
+  return kTable;
+}
 
 }  // namespace frep::model

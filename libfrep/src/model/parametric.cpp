@@ -13,16 +13,26 @@ namespace {
 constexpr double kTwoPi = 2 * std::numbers::pi;
 
 std::vector<double> domain_params(const ParametricDomain& d) {
-  return {d.u0,           d.u1,           d.v0,           d.v1,
-          double(d.periodic_u), double(d.periodic_v), double(d.pole_u0), double(d.pole_u1),
-          double(d.pole_v0),    double(d.pole_v1),    d.thickness};
+  return {d.u0,
+          d.u1,
+          d.v0,
+          d.v1,
+          double(d.periodic_u),
+          double(d.periodic_v),
+          double(d.pole_u0),
+          double(d.pole_u1),
+          double(d.pole_v0),
+          double(d.pole_v1),
+          d.thickness};
 }
 
 void validate_domain(const ParametricDomain& d, const char* owner) {
   require(std::isfinite(d.u0), owner, "u0", d.u0, "finite");
   require(std::isfinite(d.v0), owner, "v0", d.v0, "finite");
-  require(std::isfinite(d.u1) && d.u1 > d.u0, owner, "u1", d.u1, "u1 > u0 = " + format_number(d.u0));
-  require(std::isfinite(d.v1) && d.v1 > d.v0, owner, "v1", d.v1, "v1 > v0 = " + format_number(d.v0));
+  require(std::isfinite(d.u1) && d.u1 > d.u0, owner, "u1", d.u1,
+          "u1 > u0 = " + format_number(d.u0));
+  require(std::isfinite(d.v1) && d.v1 > d.v0, owner, "v1", d.v1,
+          "v1 > v0 = " + format_number(d.v0));
   require(std::isfinite(d.thickness) && d.thickness >= 0, owner, "thickness", d.thickness,
           "thickness >= 0");
 }
@@ -69,8 +79,13 @@ Shape parametric_ellipsoid(double r1, double r2, double r3) {
   require_positive("parametric_ellipsoid", "r2", r2);
   require_positive("parametric_ellipsoid", "r3", r3);
   using namespace vars;
-  ParametricDomain d{.u0 = 0, .u1 = kTwoPi, .v0 = 0, .v1 = std::numbers::pi,
-                     .periodic_u = true, .pole_v0 = true, .pole_v1 = true};
+  ParametricDomain d{.u0 = 0,
+                     .u1 = kTwoPi,
+                     .v0 = 0,
+                     .v1 = std::numbers::pi,
+                     .periodic_u = true,
+                     .pole_v0 = true,
+                     .pole_v1 = true};
   return make_parametric(NodeKind::ParametricEllipsoid, d, {r1, r2, r3}, r1 * cos(u) * sin(v),
                          r2 * sin(u) * sin(v), r3 * cos(v));
 }
@@ -100,8 +115,12 @@ Shape parametric_cone(double r1, double r2, double r3, double k, double u_max) {
           "u_max", u_max, "0 < u_max <= k r1 / r2 = " + format_number(apex));
   using namespace vars;
   const bool to_apex = u_max >= apex * (1 - 1e-12);
-  ParametricDomain d{.u0 = 0, .u1 = to_apex ? apex : u_max, .v0 = 0, .v1 = kTwoPi,
-                     .periodic_v = true, .pole_u1 = to_apex};
+  ParametricDomain d{.u0 = 0,
+                     .u1 = to_apex ? apex : u_max,
+                     .v0 = 0,
+                     .v1 = kTwoPi,
+                     .periodic_v = true,
+                     .pole_u1 = to_apex};
   const Expr radius = r1 - r2 * u / k;
   return make_parametric(NodeKind::ParametricCone, d, {r1, r2, r3, k}, radius * cos(v),
                          radius * sin(v), r3 * u);
@@ -112,8 +131,8 @@ Shape parametric_torus(double R, double r) {
   require(std::isfinite(r) && r > 0 && r < R, "parametric_torus", "r", r,
           "0 < r < R = " + format_number(R) + " (a ring torus)");
   using namespace vars;
-  ParametricDomain d{.u0 = 0, .u1 = kTwoPi, .v0 = 0, .v1 = kTwoPi, .periodic_u = true,
-                     .periodic_v = true};
+  ParametricDomain d{
+      .u0 = 0, .u1 = kTwoPi, .v0 = 0, .v1 = kTwoPi, .periodic_u = true, .periodic_v = true};
   const Expr ring = R + r * cos(v);
   return make_parametric(NodeKind::ParametricTorus, d, {R, r}, ring * cos(u), ring * sin(u),
                          r * sin(v));
@@ -121,17 +140,21 @@ Shape parametric_torus(double R, double r) {
 
 Shape parametric_seashell(double k, double thickness) {
   require_positive("parametric_seashell", "k", k);
-  require(std::isfinite(thickness) && thickness >= 0, "parametric_seashell", "thickness",
-          thickness, "thickness >= 0");
+  require(std::isfinite(thickness) && thickness >= 0, "parametric_seashell", "thickness", thickness,
+          "thickness >= 0");
   using namespace vars;
   const double pi = std::numbers::pi;
-  ParametricDomain d{.u0 = 0, .u1 = 2 * k * pi, .v0 = 0, .v1 = kTwoPi, .periodic_v = true,
-                     .pole_u0 = true, .thickness = thickness};
+  ParametricDomain d{.u0 = 0,
+                     .u1 = 2 * k * pi,
+                     .v0 = 0,
+                     .v1 = kTwoPi,
+                     .periodic_v = true,
+                     .pole_u0 = true,
+                     .thickness = thickness};
   const Expr g = exp(u / (2 * k * pi));  // e^(u / 2kπ)
   const Expr c2 = square(cos(v / 2));
   return make_parametric(NodeKind::ParametricSeashell, d, {k}, 2 * (1 - g) * cos(u) * c2,
-                         2 * (-1 + g) * sin(u) * c2,
-                         1 - exp(u / (k * pi)) - sin(v) + g * sin(v));
+                         2 * (-1 + g) * sin(u) * c2, 1 - exp(u / (k * pi)) - sin(v) + g * sin(v));
 }
 
 }  // namespace frep::model

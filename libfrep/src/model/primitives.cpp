@@ -112,8 +112,8 @@ Shape quadric(const Mat4& m) {
     throw Error(ErrorCode::InvalidParameter, "matrix",
                 "quadric: matrix is not symmetric (largest |m - m^T| = " + format_number(asym) +
                     "); valid: a symmetric 4x4 matrix");
-  return quadric(QuadricCoefficients{m(0, 0), m(1, 1), m(2, 2), m(0, 1), m(0, 2), m(1, 2),
-                                     m(0, 3), m(1, 3), m(2, 3), m(3, 3)});
+  return quadric(QuadricCoefficients{m(0, 0), m(1, 1), m(2, 2), m(0, 1), m(0, 2), m(1, 2), m(0, 3),
+                                     m(1, 3), m(2, 3), m(3, 3)});
 }
 
 }  // namespace frep::model

@@ -3,6 +3,7 @@
 #include "frep/model/shape.hpp"
 
 #include <sstream>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "frep/error.hpp"
@@ -63,6 +64,53 @@ void dump(std::ostream& os, const Shape& s, int depth) {
   for (const auto& c : s.children()) dump(os, c, depth + 1);
 }
 }  // namespace
+
+namespace {
+void collect(const Expr& e, std::map<std::string, double>& out) {
+  if (e.op() == ExprOp::Param) out.emplace(e.name(), e.value());
+  for (int i = 0; i < e.arity(); ++i) collect(e.arg(i), out);
+}
+
+void collect(const Shape& s, std::unordered_set<const Node*>& seen,
+             std::map<std::string, double>& out) {
+  if (!seen.insert(s.id()).second) return;
+  for (const auto& e : s.exprs()) collect(e, out);
+  for (const auto& c : s.children()) collect(c, seen, out);
+}
+
+Shape rebind(const Shape& s, const std::map<std::string, double>& values,
+             std::unordered_map<const Node*, Shape>& memo) {
+  if (auto it = memo.find(s.id()); it != memo.end()) return it->second;
+  bool changed = false;
+  std::vector<Shape> children;
+  for (const auto& c : s.children()) {
+    children.push_back(rebind(c, values, memo));
+    changed |= children.back().id() != c.id();
+  }
+  std::vector<Expr> exprs;
+  for (const auto& e : s.exprs()) {
+    exprs.push_back(bind_params(e, values));
+    changed |= !equal(exprs.back(), e);
+  }
+  Shape out = changed ? make_shape(s.kind(), s.node().params, std::move(children), std::move(exprs),
+                                   s.node().user_bounds)
+                      : s;
+  memo.emplace(s.id(), out);
+  return out;
+}
+}  // namespace
+
+std::map<std::string, double> formula_params(const Shape& s) {
+  std::unordered_set<const Node*> seen;
+  std::map<std::string, double> out;
+  collect(s, seen, out);
+  return out;
+}
+
+Shape bind_params(const Shape& s, const std::map<std::string, double>& values) {
+  std::unordered_map<const Node*, Shape> memo;
+  return rebind(s, values, memo);
+}
 
 std::size_t node_count(const Shape& s) {
   std::unordered_set<const Node*> seen;

@@ -71,15 +71,19 @@ Mat4 transform_matrix(const Shape& s) {
   const auto p = s.params();
   Mat4 m = Mat4::Identity();
   switch (s.kind()) {
-    case NodeKind::Translate: m.block<3, 1>(0, 3) = Vec3(p[0], p[1], p[2]); break;
+    case NodeKind::Translate:
+      m.block<3, 1>(0, 3) = Vec3(p[0], p[1], p[2]);
+      break;
     case NodeKind::Rotate:
       m.topLeftCorner<3, 3>() =
           Eigen::AngleAxisd(p[3] * std::numbers::pi / 180, Vec3(p[0], p[1], p[2])).matrix();
       break;
-    case NodeKind::Scale: m.diagonal().head<3>() = Vec3(p[0], p[1], p[2]); break;
+    case NodeKind::Scale:
+      m.diagonal().head<3>() = Vec3(p[0], p[1], p[2]);
+      break;
     case NodeKind::Shear:
       m(0, 1) = p[0], m(0, 2) = p[1], m(1, 0) = p[2], m(1, 2) = p[3], m(2, 0) = p[4],
-      m(2, 1) = p[5];
+           m(2, 1) = p[5];
       break;
     case NodeKind::Affine:
       for (int r = 0; r < 3; ++r)

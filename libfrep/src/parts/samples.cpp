@@ -27,23 +27,22 @@ Shape ball_bearing() {
   const double pitch_r = (bore + outside) / 4;
   const double groove_r = ball_r + clearance;
   const Shape groove = translate(torus(pitch_r, groove_r), 0, 0, width / 2);
-  const Shape outer = subtract({cylinder(outside / 2, width), cylinder(pitch_r + 2, width + 2) ,
-                                groove});
-  const Shape inner =
-      subtract({cylinder(pitch_r - 2, width), cylinder(bore / 2, width), groove});
+  const Shape outer =
+      subtract({cylinder(outside / 2, width), cylinder(pitch_r + 2, width + 2), groove});
+  const Shape inner = subtract({cylinder(pitch_r - 2, width), cylinder(bore / 2, width), groove});
   const Shape balls = polar_array(translate(sphere(ball_r), pitch_r, 0, width / 2), 15);
   return unite({outer, inner, balls});
 }
 
 // Fig. 2: the quadrics of eq. 1-2 (ellipsoid, sphere, cone, cylinder), side by side.
 Shape quadrics() {
-  const Shape ellipsoid_q = quadric(QuadricCoefficients{.A = 1 / 25.0, .B = 1 / 9.0, .C = 1 / 4.0,
-                                                        .K = -1});
+  const Shape ellipsoid_q =
+      quadric(QuadricCoefficients{.A = 1 / 25.0, .B = 1 / 9.0, .C = 1 / 4.0, .K = -1});
   const Shape sphere_q = quadric(QuadricCoefficients{.A = 1, .B = 1, .C = 1, .K = -16});
   // (x² + y²) cos²θ - z² sin²θ, θ = 30°, cut to a double cone of height 8.
   const double c2 = 0.75, s2 = 0.25;
-  const Shape cone_q = intersect(quadric(QuadricCoefficients{.A = c2, .B = c2, .C = -s2}),
-                                 box(10, 10, 8));
+  const Shape cone_q =
+      intersect(quadric(QuadricCoefficients{.A = c2, .B = c2, .C = -s2}), box(10, 10, 8));
   const Shape cylinder_q =
       intersect(quadric(QuadricCoefficients{.A = 1, .B = 1, .K = -9}), box(8, 8, 8));
   return unite({translate(ellipsoid_q, -21, 0, 0), translate(sphere_q, -8, 0, 0),
@@ -87,7 +86,9 @@ constexpr Sample kSamples[] = {
 
 }  // namespace
 
-std::span<const Sample> samples() { return kSamples; }
+std::span<const Sample> samples() {
+  return kSamples;
+}
 
 const Sample* find_sample(std::string_view name) {
   for (const auto& s : kSamples)

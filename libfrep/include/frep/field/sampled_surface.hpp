@@ -20,8 +20,10 @@ class SampledSurface final : public ExternalField {
  public:
   /// `vertices` and counter-clockwise (seen from outside) `triangles`. When `closed`, the mesh
   /// must be closed and consistently oriented; value() is then a signed distance (< 0 inside).
-  /// Otherwise value() is the unsigned distance. Throws Error(InvalidParameter) on an empty
-  /// mesh or an index out of range.
+  /// Otherwise value() is the unsigned distance. Zero-area triangles are allowed but add
+  /// nothing to the pseudo-normals, so a closed mesh should be free of them for a reliable
+  /// sign. Builds the tree in O(n log n). Throws Error(InvalidParameter) on an empty mesh, a
+  /// non-finite vertex or an index out of range.
   SampledSurface(std::vector<Vec3> vertices, std::vector<std::array<std::uint32_t, 3>> triangles,
                  bool closed);
   ~SampledSurface() override;
@@ -50,8 +52,8 @@ class SampledSurface final : public ExternalField {
 /// the surface normal ∂r/∂u × ∂r/∂v. Degenerate triangles at poles are dropped. A pole vertex
 /// is the average of its side's samples. When surface.domain.closed() the result is a closed
 /// 2-manifold. Replaces the contents of `vertices` and `triangles`. Throws
-/// Error(InvalidParameter) for samples < 3 or an empty domain, Error(Evaluation) where a
-/// formula is not finite.
+/// Error(InvalidParameter) for samples outside [3, 16384] or an empty domain,
+/// Error(Evaluation) where a formula is not finite (off a pole side).
 void tessellate_uniform(const model::ParametricSurface& surface, int samples,
                         std::vector<Vec3>& vertices,
                         std::vector<std::array<std::uint32_t, 3>>& triangles);

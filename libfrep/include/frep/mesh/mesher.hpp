@@ -22,7 +22,7 @@ struct MeshOptions {
   /// Largest memory estimate accepted before refusing, in bytes.
   std::size_t memory_limit = std::size_t(8) << 30;
   /// Called from the calling thread with the fraction done in [0, 1].
-  std::function<void(double)> progress;
+  std::function<void(double)> progress = {};
   /// Set to true from anywhere to stop; mesh_shape() then throws Error(Cancelled).
   const std::atomic<bool>* cancel = nullptr;
 };

@@ -30,10 +30,10 @@ Box3 bounding_box(const TriMesh& m);
 /// Edge-count checks: closed means every undirected edge has exactly two triangles, used once
 /// in each direction (so also consistently oriented). Cheap; CGAL checks come with the mesher.
 struct TopologyReport {
-  std::size_t boundary_edges = 0;      ///< edges with one triangle
-  std::size_t nonmanifold_edges = 0;   ///< edges with more than two
-  std::size_t misoriented_edges = 0;   ///< edges used twice in the same direction
-  std::size_t degenerate_triangles = 0;///< repeated vertex index or zero area
+  std::size_t boundary_edges = 0;        ///< edges with one triangle
+  std::size_t nonmanifold_edges = 0;     ///< edges with more than two
+  std::size_t misoriented_edges = 0;     ///< edges used twice in the same direction
+  std::size_t degenerate_triangles = 0;  ///< repeated vertex index or zero area
   bool closed() const { return boundary_edges == 0 && nonmanifold_edges == 0; }
   bool oriented() const { return misoriented_edges == 0; }
 };

@@ -10,7 +10,8 @@
 //   round difference a - b:      round intersection of F1 and -F2.
 // Far from the meeting curve (|F| beyond d, a or r) every blend equals the sharp operation.
 // The round blends leave an exact circular fillet of radius r where the operands are signed
-// distances to planes (two faces meeting at any angle); elsewhere the radius is approximate.
+// distances to two perpendicular planes; at other angles, and for other fields, the fillet
+// still meets both faces tangentially but is not a circular arc (its radius is approximate).
 #pragma once
 
 #include "frep/model/shape.hpp"

@@ -12,22 +12,35 @@ namespace frep::model {
 
 /// Union of one or more shapes (min). Rejects an empty list.
 Shape unite(const std::vector<Shape>& shapes);
-inline Shape unite(const Shape& a, const Shape& b) { return unite(std::vector<Shape>{a, b}); }
+inline Shape unite(const Shape& a, const Shape& b) {
+  return unite(std::vector<Shape>{a, b});
+}
 /// Intersection of one or more shapes (max). Rejects an empty list.
 Shape intersect(const std::vector<Shape>& shapes);
-inline Shape intersect(const Shape& a, const Shape& b) { return intersect(std::vector<Shape>{a, b}); }
+inline Shape intersect(const Shape& a, const Shape& b) {
+  return intersect(std::vector<Shape>{a, b});
+}
 /// `a` minus every later shape: max(a, -b1, -b2, ...). Needs two or more shapes.
 Shape subtract(const std::vector<Shape>& shapes);
-inline Shape subtract(const Shape& a, const Shape& b) { return subtract(std::vector<Shape>{a, b}); }
+inline Shape subtract(const Shape& a, const Shape& b) {
+  return subtract(std::vector<Shape>{a, b});
+}
 
-/// R-function (R0) union, intersection and difference of two or more shapes, applied left to
-/// right. The field is C1 except where both operands vanish, where the edge stays sharp.
+/// R-function (R0) union and intersection of one or more shapes, and difference of two or more,
+/// applied left to right. The field is C1 except where both operands vanish, where the edge stays
+/// sharp.
 Shape r_unite(const std::vector<Shape>& shapes);
 Shape r_intersect(const std::vector<Shape>& shapes);
 Shape r_subtract(const std::vector<Shape>& shapes);
 
-inline Shape operator|(const Shape& a, const Shape& b) { return unite(a, b); }
-inline Shape operator&(const Shape& a, const Shape& b) { return intersect(a, b); }
-inline Shape operator-(const Shape& a, const Shape& b) { return subtract(a, b); }
+inline Shape operator|(const Shape& a, const Shape& b) {
+  return unite(a, b);
+}
+inline Shape operator&(const Shape& a, const Shape& b) {
+  return intersect(a, b);
+}
+inline Shape operator-(const Shape& a, const Shape& b) {
+  return subtract(a, b);
+}
 
 }  // namespace frep::model

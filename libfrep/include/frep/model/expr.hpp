@@ -80,7 +80,6 @@ class Expr {
   std::shared_ptr<const ExprNode> node_;
 };
 
-
 /// Evaluates a formula at a point (x, y, z) or (u, v, -) with the parameters' current values.
 /// Slow (a walk of the DAG); the field layer compiles formulas for speed.
 double evaluate(const Expr& e, double x, double y, double z);

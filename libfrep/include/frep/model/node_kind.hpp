@@ -85,7 +85,7 @@ constexpr bool is_parametric(NodeKind k) {
 
 /// Parameters shared, in this order, by every parametric kind before its own.
 inline constexpr std::array<std::string_view, 11> kParametricDomainParams = {
-    "u0", "u1", "v0", "v1", "periodic_u", "periodic_v",
+    "u0",      "u1",      "v0",      "v1",      "periodic_u", "periodic_v",
     "pole_u0", "pole_u1", "pole_v0", "pole_v1", "thickness"};
 
 }  // namespace frep::model

@@ -18,9 +18,13 @@ Shape ellipsoid(double a, double b, double c);
 
 /// Box of size sx × sy × sz > 0 centred on the origin. Field: exact signed distance.
 Shape box(double sx, double sy, double sz);
-inline Shape box(const Vec3& size) { return box(size.x(), size.y(), size.z()); }
+inline Shape box(const Vec3& size) {
+  return box(size.x(), size.y(), size.z());
+}
 /// Cube of side `size` centred on the origin.
-inline Shape cube(double size) { return box(size, size, size); }
+inline Shape cube(double size) {
+  return box(size, size, size);
+}
 
 /// Cylinder of radius r > 0 from z = 0 to z = h > 0. Field: exact signed distance.
 Shape cylinder(double r, double h);
@@ -29,7 +33,9 @@ Shape cylinder(double r, double h);
 /// Field: max(slab, slanted side) — exact inside and on the faces, Lipschitz <= 1 outside.
 Shape cone(double r1, double r2, double h);
 /// Cone of base radius r > 0 and apex at z = h.
-inline Shape cone(double r, double h) { return cone(r, 0.0, h); }
+inline Shape cone(double r, double h) {
+  return cone(r, 0.0, h);
+}
 /// Truncated cone with both radii > 0 (a frustum); same placement as cone().
 Shape truncated_cone(double r1, double r2, double h);
 

@@ -3,6 +3,7 @@
 // twice in a model is one node of the DAG, and handing shapes around costs a reference count.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
@@ -21,9 +22,9 @@ class Shape;
 /// Node is always valid; never changed after construction.
 struct Node {
   NodeKind kind;
-  std::vector<double> params;    ///< in the order of info(kind).params
-  std::vector<Shape> children;   ///< operands, in order
-  std::vector<Expr> exprs;       ///< formulas (implicit: F; explicit: f; parametric: x, y, z)
+  std::vector<double> params;   ///< in the order of info(kind).params
+  std::vector<Shape> children;  ///< operands, in order
+  std::vector<Expr> exprs;      ///< formulas (implicit: F; explicit: f; parametric: x, y, z)
   Box3 user_bounds = Box3::infinite();  ///< a region the user gave a formula shape, else infinite
 };
 
@@ -57,6 +58,13 @@ bool equal(const Shape& a, const Shape& b);
 
 /// Number of distinct nodes in the DAG under `s` (shared nodes count once).
 std::size_t node_count(const Shape& s);
+
+/// Named formula parameters used anywhere under `s` (see model::param), with their values.
+std::map<std::string, double> formula_params(const Shape& s);
+
+/// The same model with formula parameters replaced by `values` (names not used are ignored);
+/// unchanged subtrees are shared with `s`.
+Shape bind_params(const Shape& s, const std::map<std::string, double>& values);
 
 /// A one-line-per-node indented dump, for debugging and error messages.
 std::string to_debug_string(const Shape& s);

@@ -20,7 +20,9 @@ inline Shape translate(const Shape& s, double x, double y, double z) {
 Shape rotate(const Shape& s, const Vec3& axis, double angle_deg);
 /// Per-axis scale; every factor must be non-zero (negative mirrors).
 Shape scale(const Shape& s, const Vec3& factors);
-inline Shape scale(const Shape& s, double factor) { return scale(s, Vec3::Constant(factor)); }
+inline Shape scale(const Shape& s, double factor) {
+  return scale(s, Vec3::Constant(factor));
+}
 /// Shear with unit diagonal: x' = x + xy y + xz z, y' = yx x + y + yz z, z' = zx x + zy y + z.
 /// Rejects a singular result.
 Shape shear(const Shape& s, double xy, double xz, double yx, double yz, double zx, double zy);
