@@ -39,6 +39,8 @@ frep_target_defaults(frep_field)
 add_library(frep_mesh STATIC
   src/mesh/tri_mesh.cpp
   src/mesh/mesher.cpp
+  src/mesh/sharpen.cpp
+  src/mesh/triangle_overlap.cpp
   src/mesh/mesh_io.cpp
 )
 target_link_libraries(frep_mesh PUBLIC frep_field PRIVATE Threads::Threads)

@@ -33,5 +33,6 @@ frep_add_test_binary(frep_field_tests
 
 frep_add_test_binary(frep_mesh_tests
   mesh/mesher_test.cpp
+  mesh/sharpen_test.cpp
   mesh/mesh_io_test.cpp
 )

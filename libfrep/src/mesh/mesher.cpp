@@ -10,6 +10,8 @@
 // The octree proves boxes empty or full with interval arithmetic, so the cost follows the area.
 #include "frep/mesh/mesher.hpp"
 
+#include "sharpen.hpp"
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -836,6 +838,11 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
         p = Piece{};
       },
       [&](std::size_t done) { report(0.92 + 0.08 * double(done) / double(pieces.size())); });
+  if (options.sharp_features) {
+    detail::sharpen_features(mesh, ctx.tape,
+                             {.origin = g.origin, .h = g.h, .feature_angle_deg = options.feature_angle,
+                              .threads = threads});
+  }
   report(1.0);
   return mesh;
 }

@@ -19,6 +19,11 @@ struct MeshOptions {
   Box3 region = Box3::empty();
   /// Worker threads; 0 uses every hardware thread.
   int threads = 0;
+  /// Recover sharp edges and corners (CSG creases): cells where the surface normal turns by
+  /// more than `feature_angle` degrees get a vertex on the crease, kept only where the local
+  /// edit provably leaves the mesh closed, manifold and free of self-intersections.
+  bool sharp_features = true;
+  double feature_angle = 30;
   /// Largest memory estimate accepted before refusing, in bytes.
   std::size_t memory_limit = std::size_t(8) << 30;
   /// Called from the calling thread with the fraction done in [0, 1].

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+// Sharp-feature recovery in mesh_shape(): creases get sharper and the mesh stays valid.
+#include <gtest/gtest.h>
+
+#include "frep/mesh/mesher.hpp"
+#include "frep/mesh/tri_mesh.hpp"
+#include "frep/model.hpp"
+
+namespace {
+
+using namespace frep;
+using namespace frep::model;
+
+// A cube turned off the grid, so its edges and corners cross cells at arbitrary places.
+Shape turned_cube() {
+  return rotate(rotate(box(10, 10, 10), Vec3::UnitX(), 30), Vec3(0, 1, 1), 40);
+}
+
+// Largest shortfall of the mesh's box against the cube's exact box (set by its corners).
+double corner_shortfall(const mesh::TriMesh& m, const Shape& s) {
+  const Mat4 t = transform_matrix(s) * transform_matrix(s.child(0));
+  Vec3 lo = Vec3::Constant(1e9), hi = -lo;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 p((c & 1) ? 5 : -5, (c & 2) ? 5 : -5, (c & 4) ? 5 : -5);
+    const Vec3 q = (t * p.homogeneous()).head<3>();
+    lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  }
+  const Box3 b = mesh::bounding_box(m);
+  return std::max((b.lo - lo).maxCoeff(), (hi - b.hi).maxCoeff());
+}
+
+mesh::TriMesh mesh_at(const Shape& s, double resolution, bool sharp) {
+  mesh::MeshOptions o;
+  o.resolution = resolution;
+  o.sharp_features = sharp;
+  o.threads = 1;
+  return mesh::mesh_shape(s, o);
+}
+
+TEST(SharpFeatures, TurnedCubeGetsCloserToItsVolumeAndCorners) {
+  const Shape cube = turned_cube();
+  for (double h : {0.5, 0.2}) {
+    const mesh::TriMesh blunt = mesh_at(cube, h, false);
+    const mesh::TriMesh sharp = mesh_at(cube, h, true);
+    const double blunt_error = 1000 - mesh::signed_volume(blunt);
+    const double sharp_error = 1000 - mesh::signed_volume(sharp);
+    EXPECT_GT(blunt_error, 0) << "h=" << h;
+    // Chamfered creases lose volume; recovered ones give most of it back.
+    EXPECT_LT(std::abs(sharp_error), 0.6 * blunt_error) << "h=" << h;
+    EXPECT_LT(corner_shortfall(sharp, cube), corner_shortfall(blunt, cube)) << "h=" << h;
+  }
+}
+
+TEST(SharpFeatures, KeepsTheMeshClosedOrientedAndNonDegenerate) {
+  const Shape parts[] = {turned_cube(),
+                         unite(cylinder(2, 12), translate(truncated_cone(4, 2, 3), 0, 0, 12)),
+                         subtract(box(8, 8, 8), translate(sphere(3), 4, 4, 4))};
+  for (const Shape& s : parts) {
+    for (double h : {0.5, 0.23, 0.11}) {
+      const mesh::TriMesh m = mesh_at(s, h, true);
+      const mesh::TopologyReport t = mesh::check_topology(m);
+      EXPECT_TRUE(t.closed()) << "h=" << h;
+      EXPECT_TRUE(t.oriented()) << "h=" << h;
+      EXPECT_EQ(t.degenerate_triangles, 0u) << "h=" << h;
+      EXPECT_GT(mesh::signed_volume(m), 0) << "h=" << h;
+    }
+  }
+}
+
+TEST(SharpFeatures, LeavesSmoothSurfacesAlone) {
+  const Shape ball = sphere(5);
+  const mesh::TriMesh a = mesh_at(ball, 0.25, false), b = mesh_at(ball, 0.25, true);
+  EXPECT_EQ(a.triangles.size(), b.triangles.size());
+  EXPECT_EQ(a.vertices.size(), b.vertices.size());
+}
+
+}  // namespace
