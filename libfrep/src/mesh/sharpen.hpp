@@ -24,8 +24,8 @@ struct SharpenOptions {
 };
 
 struct SharpenStats {
-  std::size_t fans = 0;           ///< cells whose patch was replaced by a fan
-  std::size_t flips = 0;          ///< edges flipped onto feature lines
+  std::size_t fans = 0;   ///< cells whose patch was replaced by a fan
+  std::size_t flips = 0;  ///< edges flipped onto feature lines
 };
 
 /// Edits `mesh` in place. Needs the mesh as produced by the mesher: every triangle inside one

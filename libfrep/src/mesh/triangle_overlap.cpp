@@ -34,7 +34,9 @@ bool triangles_overlap(const TrianglePoints& a0, const TrianglePoints& b0, doubl
     return true;  // a degenerate triangle: refuse rather than guess
   // Axes shorter than this are numerically parallel edges: they cannot separate reliably.
   const double tiny = 1e-20 * scale * scale;
-  auto try_axis = [&](const Vec3& axis) { return axis.squaredNorm() > tiny && separates(axis, a, b); };
+  auto try_axis = [&](const Vec3& axis) {
+    return axis.squaredNorm() > tiny && separates(axis, a, b);
+  };
   if (try_axis(na) || try_axis(nb)) return false;
   for (const Vec3& u : ea)
     for (const Vec3& v : eb)
