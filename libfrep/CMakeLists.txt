@@ -29,11 +29,14 @@ add_library(frep_field STATIC
   src/field/point_eval.cpp
   src/field/batch_eval.cpp
   src/field/interval_eval.cpp
+  src/field/specialize.cpp
   src/field/gradient_eval.cpp
   src/field/sampled_surface.cpp
   src/field/bounds.cpp
 )
 target_link_libraries(frep_field PUBLIC frep_model PRIVATE Boost::boost)
+# errno is never read; without it sqrt can be vectorised (the values are the same).
+set_source_files_properties(src/field/batch_eval.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 frep_target_defaults(frep_field)
 
 add_library(frep_mesh STATIC
@@ -42,16 +45,49 @@ add_library(frep_mesh STATIC
   src/mesh/sharpen.cpp
   src/mesh/triangle_overlap.cpp
   src/mesh/mesh_io.cpp
+  src/mesh/io/io_common.cpp
+  src/mesh/io/stl.cpp
+  src/mesh/io/obj.cpp
+  src/mesh/io/off.cpp
+  src/mesh/io/ply.cpp
+  src/mesh/io/threemf.cpp
+  src/mesh/openmesh_bridge.cpp
+  src/mesh/triangle_grid.cpp
+  src/mesh/boundary_smoothing.cpp
+  src/mesh/decimate.cpp
+  src/mesh/parametric_mesher.cpp
+  src/mesh/validate.cpp
+  src/mesh/validate_cgal.cpp
+  src/mesh/mass_properties.cpp
 )
-target_link_libraries(frep_mesh PUBLIC frep_field PRIVATE Threads::Threads)
+target_link_libraries(frep_mesh PUBLIC frep_field PRIVATE Threads::Threads CGAL::CGAL
+  PkgConfig::LIBZIP EXPAT::EXPAT)
+# OpenMesh stays inside the mesh operations' .cpp files (src/mesh/openmesh_bridge.hpp).
+target_link_libraries(frep_mesh PRIVATE OpenMeshCore OpenMeshTools)
 frep_target_defaults(frep_mesh)
 
 add_library(frep_parts STATIC
   src/parts/samples.cpp
+  src/parts/material.cpp
 )
 target_link_libraries(frep_parts PUBLIC frep_model)
 frep_target_defaults(frep_parts)
 
+# The .frep text format (reader, writer) and the part library path.
+add_library(frep_exchange STATIC
+  src/exchange/suggest.cpp
+  src/exchange/frep_lexer.cpp
+  src/exchange/frep_parser.cpp
+  src/exchange/frep_builtins.cpp
+  src/exchange/frep_eval.cpp
+  src/exchange/frep_calls.cpp
+  src/exchange/frep_reader.cpp
+  src/exchange/frep_writer.cpp
+  src/exchange/part_library.cpp
+)
+target_link_libraries(frep_exchange PUBLIC frep_model frep_parts)
+frep_target_defaults(frep_exchange)
+
 # The whole core as one target for users of the library.
 add_library(frep INTERFACE)
-target_link_libraries(frep INTERFACE frep_model frep_field frep_mesh frep_parts)
+target_link_libraries(frep INTERFACE frep_model frep_field frep_mesh frep_parts frep_exchange)

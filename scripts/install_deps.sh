@@ -7,12 +7,15 @@ set -euo pipefail
 packages=(
   # build tools
   build-essential cmake ninja-build ccache pkg-config clang clang-format
+  libclang-rt-14-dev  # libFuzzer and the sanitizers for scripts/fuzz.sh
   # core libraries (see README, "Dependencies")
   libopenmesh-dev
   libcgal-dev libgmp-dev libmpfr-dev
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   libocct-data-exchange-dev libocct-ocaf-dev libtbb-dev
   libboost-dev libeigen3-dev nlohmann-json3-dev libpng-dev
+  # the 3MF package: ZIP container and its XML
+  libzip-dev libexpat1-dev
   # Python module (built against the interpreter FreeCAD embeds)
   pybind11-dev python3-dev python3-numpy
   # tests and benchmarks

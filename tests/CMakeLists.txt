@@ -23,6 +23,7 @@ frep_add_test_binary(frep_model_tests
 frep_add_test_binary(frep_field_tests
   field/conformance_test.cpp
   field/interval_eval_test.cpp
+  field/specialize_test.cpp
   field/gradient_eval_test.cpp
   field/paper_equations_test.cpp
   field/blends_test.cpp
@@ -34,5 +35,30 @@ frep_add_test_binary(frep_field_tests
 frep_add_test_binary(frep_mesh_tests
   mesh/mesher_test.cpp
   mesh/sharpen_test.cpp
+  mesh/samples_validity_test.cpp
   mesh/mesh_io_test.cpp
+  mesh/validate_test.cpp
+  mesh/mass_properties_test.cpp
+  mesh/boundary_smoothing_test.cpp
+  mesh/decimate_test.cpp
+  mesh/parametric_mesher_test.cpp
 )
+# The 3MF tests open the package themselves to look at its XML.
+target_link_libraries(frep_mesh_tests PRIVATE PkgConfig::LIBZIP)
+
+frep_add_test_binary(frep_exchange_tests
+  exchange/frep_reader_test.cpp
+  exchange/frep_errors_test.cpp
+  exchange/frep_writer_test.cpp
+  exchange/part_library_test.cpp
+  exchange/samples_test.cpp
+  parts/material_test.cpp
+)
+
+# The frep program run as a child process: its path is compiled in, and it is built first.
+if(TARGET frep_cli)
+  frep_add_test_binary(frep_cli_tests cli/cli_test.cpp cli/model_source_test.cpp)
+  target_link_libraries(frep_cli_tests PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(frep_cli_tests PRIVATE FREP_EXECUTABLE="$<TARGET_FILE:frep_cli>")
+  add_dependencies(frep_cli_tests frep_cli)
+endif()

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <zip.h>
 
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,8 @@
 #include "frep/error.hpp"
 #include "frep/mesh/mesher.hpp"
 #include "frep/model.hpp"
+#include "util/mesh_checks.hpp"
+#include "util/meshes.hpp"
 
 namespace frep::mesh {
 namespace {
@@ -70,12 +73,14 @@ TEST_F(mesh_io, format_from_path) {
   EXPECT_EQ(format_from_path("x.obj"), MeshFormat::Obj);
   EXPECT_EQ(format_from_path("x.off"), MeshFormat::Off);
   EXPECT_EQ(format_from_path("x.ply"), MeshFormat::Ply);
+  EXPECT_EQ(format_from_path("x.3MF"), MeshFormat::ThreeMf);
   try {
-    format_from_path("model.3mf");
+    format_from_path("model.step");
     FAIL() << "no exception";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::InvalidParameter);
-    EXPECT_NE(std::string(e.what()).find(".3mf"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(".step"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(".3mf"), std::string::npos) << e.what();  // supported
   }
 }
 
@@ -197,6 +202,161 @@ TEST_F(mesh_io, reads_polygons_and_foreign_headers) {
   const TriMesh quad = read_mesh(path("a.ply"));
   EXPECT_EQ(quad.triangles.size(), 2u);
   EXPECT_NEAR(surface_area(quad), 1.0, 1e-12);
+}
+
+// The named part of a ZIP package, read with libzip; empty when missing.
+std::string zip_part(const std::string& package, const char* name) {
+  int err = 0;
+  zip_t* z = zip_open(package.c_str(), ZIP_RDONLY, &err);
+  if (!z) return {};
+  std::string out;
+  if (zip_file_t* f = zip_fopen(z, name, 0)) {
+    char buf[4096];
+    zip_int64_t n;
+    while ((n = zip_fread(f, buf, sizeof buf)) > 0) out.append(buf, std::size_t(n));
+    zip_fclose(f);
+  }
+  zip_discard(z);
+  return out;
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// A hand-made package, for reader features frep's writer never uses.
+void write_package(const std::string& path, const std::string& model) {
+  int err = 0;
+  zip_t* z = zip_open(path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
+  ASSERT_NE(z, nullptr);
+  static const std::string rels =
+      "<?xml version=\"1.0\"?><Relationships xmlns=\"http://schemas.openxmlformats.org/package/"
+      "2006/relationships\"><Relationship Target=\"/3D/part.model\" Id=\"r\" "
+      "Type=\"http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel\"/></Relationships>";
+  zip_file_add(z, "_rels/.rels", zip_source_buffer(z, rels.data(), rels.size(), 0), 0);
+  zip_file_add(z, "3D/part.model", zip_source_buffer(z, model.data(), model.size(), 0), 0);
+  ASSERT_EQ(zip_close(z), 0);
+}
+
+TEST_F(mesh_io, round_trip_3mf) {
+  const TriMesh& m = torus_mesh();
+  write_mesh(path("t.3mf"), m);
+  const TriMesh back = read_mesh(path("t.3mf"));
+  // Indexed and with shortest round-trip numbers: the very same mesh comes back.
+  EXPECT_EQ(back.vertices, m.vertices);
+  EXPECT_EQ(back.triangles, m.triangles);
+  EXPECT_TRUE(test::is_valid_solid(back));
+  EXPECT_EQ(files(), 1u);
+  // A ZIP package with the three parts of the core spec.
+  EXPECT_NE(zip_part(path("t.3mf"), "[Content_Types].xml").find("3dmanufacturing-3dmodel+xml"),
+            std::string::npos);
+  EXPECT_NE(zip_part(path("t.3mf"), "_rels/.rels").find("/3D/3dmodel.model"), std::string::npos);
+  // Deflated: far smaller than its XML.
+  EXPECT_LT(fs::file_size(path("t.3mf")) * 3, zip_part(path("t.3mf"), "3D/3dmodel.model").size());
+}
+
+TEST_F(mesh_io, three_mf_declares_millimetres_and_objects) {
+  std::vector<NamedMesh> bodies(3);
+  bodies[0] = {
+      "race & ring", test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1)), {200, 10, 20, 255}, "steel"};
+  bodies[1] = {"ball", test::box_mesh(Vec3(2, 0, 0), Vec3(3, 1, 1)), {0, 0, 255, 128}, ""};
+  bodies[2] = {"cage", torus_mesh(), {1, 2, 3, 255}, "brass"};
+  write_mesh(path("b.3mf"), bodies);
+  const std::string xml = zip_part(path("b.3mf"), "3D/3dmodel.model");
+  EXPECT_NE(xml.find("<model unit=\"millimeter\""), std::string::npos);
+  EXPECT_NE(xml.find("xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\""),
+            std::string::npos);
+  EXPECT_EQ(count(xml, "<object "), 3u);
+  EXPECT_EQ(count(xml, "<item "), 3u);
+  EXPECT_EQ(count(xml, "<base "), 3u);
+  EXPECT_NE(xml.find("name=\"race &amp; ring\""), std::string::npos);
+  EXPECT_NE(xml.find("displaycolor=\"#C80A14FF\""), std::string::npos);
+
+  const std::vector<NamedMesh> back = read_objects(path("b.3mf"));
+  ASSERT_EQ(back.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(back[i].name, bodies[i].name);
+    EXPECT_EQ(back[i].color, bodies[i].color);
+    EXPECT_EQ(back[i].mesh.vertices, bodies[i].mesh.vertices);
+    EXPECT_EQ(back[i].mesh.triangles, bodies[i].mesh.triangles);
+  }
+  EXPECT_EQ(back[0].material, "steel");
+  EXPECT_EQ(back[1].material, "ball");  // no material: the object's name
+  // One mesh for read_mesh, and for the formats without objects.
+  const std::size_t all = 24 + torus_mesh().triangles.size();
+  EXPECT_EQ(read_mesh(path("b.3mf")).triangles.size(), all);
+  write_mesh(path("b.off"), bodies);
+  EXPECT_EQ(read_mesh(path("b.off")).triangles.size(), all);
+  EXPECT_NEAR(signed_volume(read_mesh(path("b.off"))), 2 + signed_volume(torus_mesh()), 1e-9);
+}
+
+TEST_F(mesh_io, three_mf_reader_applies_units_and_transforms) {
+  // A unit tetrahedron in inches, used by a component (moved by 10) and by a mirroring item.
+  write_package(
+      path("h.3mf"),
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<model unit=\"inch\" xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/"
+      "2015/02\"><resources>\n"
+      "<object id=\"5\" type=\"model\"><mesh><vertices>\n"
+      "<vertex x=\"0\" y=\"0\" z=\"0\"/><vertex x=\"1\" y=\"0\" z=\"0\"/>\n"
+      "<vertex x=\"0\" y=\"1\" z=\"0\"/><vertex x=\"0\" y=\"0\" z=\"1\"/>\n"
+      "</vertices><triangles><triangle v1=\"0\" v2=\"2\" v3=\"1\"/>\n"
+      "<triangle v1=\"0\" v2=\"1\" v3=\"3\"/><triangle v1=\"0\" v2=\"3\" v3=\"2\"/>\n"
+      "<triangle v1=\"1\" v2=\"2\" v3=\"3\"/></triangles></mesh></object>\n"
+      "<object id=\"6\" name=\"moved\"><components>\n"
+      "<component objectid=\"5\" transform=\"1 0 0 0 1 0 0 0 1 10 0 0\"/>\n"
+      "</components></object></resources><build>\n"
+      "<item objectid=\"6\"/><item objectid=\"5\" transform=\"-1 0 0 0 1 0 0 0 1 0 0 0\"/>\n"
+      "</build></model>\n");
+  const std::vector<NamedMesh> bodies = read_objects(path("h.3mf"));
+  ASSERT_EQ(bodies.size(), 2u);
+  EXPECT_EQ(bodies[0].name, "moved");
+  EXPECT_EQ(bodies[1].name, "object 5");
+  const double inch3 = 25.4 * 25.4 * 25.4;
+  EXPECT_NEAR(bounding_box(bodies[0].mesh).lo.x(), 254, 1e-9);
+  EXPECT_NEAR(bounding_box(bodies[0].mesh).hi.x(), 279.4, 1e-9);
+  EXPECT_NEAR(signed_volume(bodies[0].mesh), inch3 / 6, 1e-6);
+  // The mirror image still faces outwards.
+  EXPECT_NEAR(bounding_box(bodies[1].mesh).lo.x(), -25.4, 1e-9);
+  EXPECT_NEAR(signed_volume(bodies[1].mesh), inch3 / 6, 1e-6);
+}
+
+TEST_F(mesh_io, three_mf_errors) {
+  // An object without triangles cannot be written, and nothing is left behind.
+  try {
+    write_mesh(path("e.3mf"), TriMesh{});
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidParameter);
+    EXPECT_NE(std::string(e.what()).find("no triangles"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(files(), 0u);
+  write_text("junk.3mf", "this is not a zip file");
+  try {
+    read_mesh(path("junk.3mf"));
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::Parse);
+    EXPECT_NE(std::string(e.what()).find(path("junk.3mf")), std::string::npos) << e.what();
+  }
+  // A triangle past the vertices: the message names the part and its line.
+  write_package(path("bad.3mf"),
+                "<?xml version=\"1.0\"?>\n<model xmlns=\"http://schemas.microsoft.com/"
+                "3dmanufacturing/core/2015/02\"><resources><object id=\"1\"><mesh><vertices>\n"
+                "<vertex x=\"0\" y=\"0\" z=\"0\"/></vertices><triangles>\n"
+                "<triangle v1=\"0\" v2=\"0\" v3=\"4\"/></triangles></mesh></object></resources>"
+                "<build><item objectid=\"1\"/></build></model>");
+  try {
+    read_mesh(path("bad.3mf"));
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::Parse);
+    EXPECT_NE(std::string(e.what()).find("part.model:4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("v3 = 4"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

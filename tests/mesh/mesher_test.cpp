@@ -12,6 +12,7 @@
 
 #include "frep/error.hpp"
 #include "frep/model.hpp"
+#include "frep/parts/samples.hpp"
 
 namespace frep::mesh {
 namespace {
@@ -238,6 +239,25 @@ TEST(mesh_shape, same_result_for_one_and_two_threads) {
   ASSERT_EQ(a.vertices.size(), b.vertices.size());
   EXPECT_EQ(a.triangles, b.triangles);
   EXPECT_EQ(a.vertices, b.vertices);
+}
+
+TEST(mesh_shape, specialised_tapes_give_the_same_mesh) {
+  // The bearing (15 folded balls between two grooved races) at cells larger than its 0.2 mm
+  // gaps: the octree boxes evaluate tapes specialised to them, which must give the full tape's
+  // values, hence the same signs, crossings and vertices.
+  const model::Shape s = parts::find_sample("ball_bearing")->build();
+  MeshOptions o = at(0.45, 2);
+  o.sharp_features = false;
+  const TriMesh special = mesh_shape(s, o);
+  o.specialize_tapes = false;
+  const TriMesh full = mesh_shape(s, o);
+  expect_valid_solid(special);
+  ASSERT_EQ(special.triangles.size(), full.triangles.size());
+  EXPECT_EQ(signed_volume(special), signed_volume(full));
+  EXPECT_EQ(special.triangles, full.triangles);
+  EXPECT_EQ(special.vertices, full.vertices);
+  // And it is the bearing: races and balls, about 14800 mm³.
+  EXPECT_NEAR(signed_volume(special), 14800, 150);
 }
 
 TEST(mesh_shape, progress_from_calling_thread) {

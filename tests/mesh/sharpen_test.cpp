@@ -5,6 +5,7 @@
 #include "frep/mesh/mesher.hpp"
 #include "frep/mesh/tri_mesh.hpp"
 #include "frep/model.hpp"
+#include "util/mesh_checks.hpp"
 
 namespace {
 
@@ -51,18 +52,15 @@ TEST(SharpFeatures, TurnedCubeGetsCloserToItsVolumeAndCorners) {
   }
 }
 
-TEST(SharpFeatures, KeepsTheMeshClosedOrientedAndNonDegenerate) {
+TEST(SharpFeatures, KeepsTheMeshAValidSolid) {
   const Shape parts[] = {turned_cube(),
                          unite(cylinder(2, 12), translate(truncated_cone(4, 2, 3), 0, 0, 12)),
                          subtract(box(8, 8, 8), translate(sphere(3), 4, 4, 4))};
   for (const Shape& s : parts) {
     for (double h : {0.5, 0.23, 0.11}) {
       const mesh::TriMesh m = mesh_at(s, h, true);
-      const mesh::TopologyReport t = mesh::check_topology(m);
-      EXPECT_TRUE(t.closed()) << "h=" << h;
-      EXPECT_TRUE(t.oriented()) << "h=" << h;
-      EXPECT_EQ(t.degenerate_triangles, 0u) << "h=" << h;
-      EXPECT_GT(mesh::signed_volume(m), 0) << "h=" << h;
+      // Exact checks: the edits must not make the mesh touch or cross itself.
+      EXPECT_TRUE(test::is_valid_solid(m)) << "h=" << h;
     }
   }
 }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Expr: formula nodes, evaluation of every operation, parameters, equality and printing.
 #include "frep/model/expr.hpp"
+#include "frep/model/formula.hpp"
+#include "frep/model/shape.hpp"
 
 #include <gtest/gtest.h>
 
@@ -198,3 +200,18 @@ TEST(ToString, PrintsFunctionsVariablesAndParameterNames) {
 
 }  // namespace
 }  // namespace frep::model
+
+// Formulas share subterms: walks must visit each node once, or this DAG of 80 nodes (a tree of
+// 2^40) would never finish.
+TEST(Expr, WalksOfSharedSubtermsAreLinear) {
+  using namespace frep::model;
+  Expr e = vars::x + param("k", 0.5);
+  for (int i = 0; i < 40; ++i) e = e * e + 1;
+  EXPECT_TRUE(uses_variable(e, Var::X));
+  EXPECT_FALSE(uses_variable(e, Var::Z));
+  EXPECT_TRUE(equal(e, bind_params(e, {})));
+  EXPECT_EQ(evaluate(e, -0.5, 0, 0), evaluate(e, -0.5, 0, 0));
+  const Shape s = implicit(e - 1e300);
+  EXPECT_EQ(formula_params(s).at("k"), 0.5);
+  EXPECT_TRUE(equal(s, bind_params(s, {{"k", 0.5}})));
+}

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "frep/error.hpp"
+#include "frep/field/specialize.hpp"
+
 namespace frep::field {
 namespace {
 
@@ -107,8 +110,12 @@ I mod_interval(const I& a, const I& b) {
 
 struct IntervalEvaluator::Impl {
   std::vector<I> regs;
+  std::vector<Interval> plain;  // regs as plain intervals, filled on demand
+  const Tape* last = nullptr;
+  Specializer specializer;
 };
 
+IntervalEvaluator::IntervalEvaluator() : impl_(std::make_unique<Impl>()) {}
 IntervalEvaluator::IntervalEvaluator(std::shared_ptr<const Tape> tape)
     : tape_(std::move(tape)), impl_(std::make_unique<Impl>()) {
   impl_->regs.resize(tape_->size(), I(0.0));
@@ -118,8 +125,31 @@ IntervalEvaluator::IntervalEvaluator(IntervalEvaluator&&) noexcept = default;
 IntervalEvaluator& IntervalEvaluator::operator=(IntervalEvaluator&&) noexcept = default;
 
 Interval IntervalEvaluator::eval(const Box3& box) {
+  return eval(*tape_, box);
+}
+
+std::span<const Interval> IntervalEvaluator::registers() {
+  const std::size_t n = impl_->last ? impl_->last->size() : 0;
+  impl_->plain.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    impl_->plain[i] = {impl_->regs[i].lower(), impl_->regs[i].upper()};
+  return impl_->plain;
+}
+
+bool IntervalEvaluator::specialize(Tape& out, double max_ratio) {
+  if (!impl_->last) {
+    throw Error(ErrorCode::InvalidParameter, "IntervalEvaluator::specialize",
+                "IntervalEvaluator::specialize: no tape evaluated yet");
+  }
+  const std::span<const Interval> regs = registers();
+  return impl_->specializer.specialize(*impl_->last, regs, out, max_ratio);
+}
+
+Interval IntervalEvaluator::eval(const Tape& tape, const Box3& box) {
+  if (impl_->regs.size() < tape.size()) impl_->regs.resize(tape.size(), I(0.0));
+  impl_->last = &tape;
   const Protected::traits_type::rounding guard;  // sets the rounding mode for the whole tape
-  const auto& code = tape_->code;
+  const auto& code = tape.code;
   I* r = impl_->regs.data();
   for (std::size_t i = 0; i < code.size(); ++i) {
     const Instruction& in = code[i];
@@ -217,14 +247,14 @@ Interval IntervalEvaluator::eval(const Box3& box) {
       case Op::External: {
         const I& c = r[in.c];
         const Box3 q{Vec3(a.lower(), b.lower(), c.lower()), Vec3(a.upper(), b.upper(), c.upper())};
-        const Interval e = tape_->externals[std::size_t(in.imm)]->interval(q);
+        const Interval e = tape.externals[std::size_t(in.imm)]->interval(q);
         o = make(e.lo, e.hi);
         break;
       }
     }
     r[i] = fix(o);
   }
-  const I& out = r[tape_->output];
+  const I& out = r[tape.output];
   return {out.lower(), out.upper()};
 }
 

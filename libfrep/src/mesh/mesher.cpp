@@ -8,6 +8,13 @@
 // topology exactly: each crossing edge is one vertex, each tetrahedron one triangle or quad.
 // Vertices are then moved along their edge onto the real surface, which changes no topology.
 // The octree proves boxes empty or full with interval arithmetic, so the cost follows the area.
+//
+// Speed: each crossed box specialises its parent's tape to itself (specialize.hpp), so a leaf
+// evaluates a few dozen instructions instead of the whole shape, with the same values; a leaf
+// does all its own work (grid values, tetrahedra, vertex placement by a safeguarded secant,
+// quad split) while its data is in the cache; workers append to arrays on huge pages, and with
+// one or two threads (two take items from both ends of the list) worker 0's arrays become the
+// mesh, compacted in place.
 #include "frep/mesh/mesher.hpp"
 
 #include "sharpen.hpp"
@@ -31,162 +38,43 @@
 #include "frep/field/bounds.hpp"
 #include "frep/field/interval_eval.hpp"
 #include "frep/field/tape.hpp"
+#include "frep/mesh/parametric_mesher.hpp"
+#include "huge_pages.hpp"
+#include "key_map.hpp"
+#include "parallel_for.hpp"
+#include "tet_table.hpp"
 
 namespace frep::mesh {
 
 namespace {
 
+using detail::Abort;
+using detail::advise_huge_pages;
+using detail::CubeEdge;
+using detail::KeyMap;
+using detail::kTetra;
+using detail::make_room;
+using detail::parallel_for;
+using detail::tet_table;
+using detail::TetFace;
+using detail::TetTable;
+
 constexpr int kLeafCells = 8;                 // octree leaf side, in cells
 constexpr std::size_t kMinItems = 128;        // octree boxes handed to the threads, at least
 constexpr std::size_t kEstimateBoxes = 4096;  // octree boxes counted for the memory estimate
 constexpr double kEdgeMin = 1e-3;  // crossings stay this far (in edge lengths) from corners
-constexpr int kRefineSteps = 6;    // Illinois steps per crossing
+constexpr int kRefineSteps = 60;   // Illinois steps per crossing, at most (most take 1 or 2)
+// A crossing is placed once a secant step would move it by less than this, in edge lengths (the
+// linear guess on a smooth surface is about h·curvature/8 off, 1e-3 for a sphere r = 10 in cells
+// of 0.1 mm, and each step roughly squares the error).
+constexpr double kRefineTolerance = 1e-4;
+constexpr int kMaxDepth = 32;  // octree levels below a work item (boxes of 2^31 cells)
+// A box gets its own specialised tape when at most this fraction of its parent's stays.
+constexpr double kSpecializeRatio = 0.95;
 // Peak bytes per surface cell: about 6 triangles and 3 vertices per cell (8 and 4 where a
 // face is parallel to the grid), held in a thread's piece and in the merged mesh. Calibrated
 // against the peak resident size on spheres, tori and boxes.
 constexpr double kBytesPerSurfaceCell = 380.0;
-
-// ---- marching-tetrahedra table -----------------------------------------------------------------
-
-// Cube corner c sits at offset (c & 1, c >> 1 & 1, c >> 2 & 1). The six tetrahedra share the
-// diagonal 0-7; each follows one order of adding the axes, so every tetra edge goes from a
-// corner to a corner with a superset of its bits, i.e. along a direction in {0,1}^3.
-constexpr std::array<std::array<std::uint8_t, 4>, 6> kTetra = {{
-    {0, 1, 3, 7},
-    {0, 1, 5, 7},
-    {0, 2, 3, 7},
-    {0, 2, 6, 7},
-    {0, 4, 5, 7},
-    {0, 4, 6, 7},
-}};
-
-struct CubeEdge {
-  std::uint8_t lo = 0, hi = 0;  // cube corners, bits(lo) a subset of bits(hi)
-};
-
-// The one face (triangle or quad) of a tetrahedron for a sign configuration, counter-clockwise
-// seen from outside.
-struct TetFace {
-  std::uint8_t count = 0;  // 0, 3 or 4
-  std::array<CubeEdge, 4> edges{};
-};
-
-using TetTable = std::array<std::array<TetFace, 16>, 6>;
-
-Vec3 corner_offset(int c) {
-  return Vec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
-}
-
-// Built once from the geometry of the unit cube, so the orientation of every entry is derived
-// rather than typed: the face normal must point from the inside corners to the outside ones.
-TetTable build_table() {
-  TetTable table{};
-  for (int t = 0; t < 6; ++t) {
-    for (int config = 1; config < 15; ++config) {
-      std::vector<int> in, out;  // local vertex ids
-      for (int v = 0; v < 4; ++v) ((config >> v) & 1 ? in : out).push_back(v);
-      std::vector<std::pair<int, int>> loop;
-      if (in.size() == 1) {
-        for (int o : out) loop.emplace_back(in[0], o);
-      } else if (in.size() == 3) {
-        for (int i : in) loop.emplace_back(i, out[0]);
-      } else {
-        // Consecutive edges share a corner, so this is the cycle around the quad.
-        loop = {{in[0], out[0]}, {in[0], out[1]}, {in[1], out[1]}, {in[1], out[0]}};
-      }
-      const auto corner = [&](int v) { return corner_offset(kTetra[t][v]); };
-      std::vector<Vec3> mid;
-      for (auto [a, b] : loop) mid.push_back(0.5 * (corner(a) + corner(b)));
-      Vec3 in_c = Vec3::Zero(), out_c = Vec3::Zero();
-      for (int i : in) in_c += corner(i) / double(in.size());
-      for (int o : out) out_c += corner(o) / double(out.size());
-      const Vec3 normal = (mid[1] - mid[0]).cross(mid[2] - mid[0]);
-      if (normal.dot(out_c - in_c) < 0) std::reverse(loop.begin(), loop.end());
-      TetFace& face = table[t][config];
-      face.count = static_cast<std::uint8_t>(loop.size());
-      for (std::size_t e = 0; e < loop.size(); ++e) {
-        std::uint8_t a = kTetra[t][loop[e].first], b = kTetra[t][loop[e].second];
-        if ((a & b) != a) std::swap(a, b);
-        face.edges[e] = {a, b};
-      }
-    }
-  }
-  return table;
-}
-
-const TetTable& tet_table() {
-  static const TetTable table = build_table();
-  return table;
-}
-
-// ---- small containers --------------------------------------------------------------------------
-
-// Open-addressing map from 64-bit edge keys to vertex indices. Keys are < 2^63, so the all-ones
-// key marks an empty slot.
-class KeyMap {
- public:
-  explicit KeyMap(std::size_t expected = 0) { reset(expected); }
-
-  void reset(std::size_t expected) {
-    std::size_t cap = 64;
-    while (cap < 2 * expected) cap *= 2;
-    keys_.assign(cap, kEmpty);
-    values_.assign(cap, 0);
-    mask_ = cap - 1;
-    size_ = 0;
-  }
-
-  /// The index stored for `key`, storing `value` first when the key is new.
-  std::uint32_t find_or_insert(std::uint64_t key, std::uint32_t value, bool& inserted) {
-    if (2 * (size_ + 1) > keys_.size()) grow();
-    std::size_t s = slot(key);
-    while (keys_[s] != kEmpty) {
-      if (keys_[s] == key) {
-        inserted = false;
-        return values_[s];
-      }
-      s = (s + 1) & mask_;
-    }
-    keys_[s] = key;
-    values_[s] = value;
-    ++size_;
-    inserted = true;
-    return value;
-  }
-
- private:
-  static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
-
-  std::size_t slot(std::uint64_t k) const {
-    // A multiply-xorshift mix: neighbouring grid edges must not land in neighbouring slots.
-    k ^= k >> 31;
-    k *= 0x7fb5d329728ea185ULL;
-    k ^= k >> 27;
-    k *= 0x81dadef4bc2dd44dULL;
-    k ^= k >> 33;
-    return static_cast<std::size_t>(k) & mask_;
-  }
-
-  void grow() {
-    std::vector<std::uint64_t> keys = std::move(keys_);
-    std::vector<std::uint32_t> values = std::move(values_);
-    keys_.assign(keys.size() * 2, kEmpty);
-    values_.assign(keys.size() * 2, 0);
-    mask_ = keys_.size() - 1;
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      if (keys[i] == kEmpty) continue;
-      std::size_t s = slot(keys[i]);
-      while (keys_[s] != kEmpty) s = (s + 1) & mask_;
-      keys_[s] = keys[i];
-      values_[s] = values[i];
-    }
-  }
-
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::uint32_t> values_;
-  std::size_t mask_ = 0;
-  std::size_t size_ = 0;
-};
 
 // ---- grid and octree ---------------------------------------------------------------------------
 
@@ -218,27 +106,33 @@ struct OctBox {
 
 enum class Status { Outside, Inside, Crossed };
 
-// A thread's result for one work item: vertices keyed by their grid edge, triangles indexing
-// into them.
-struct Piece {
+// Everything a worker produces, for all its items one after the other. Plain vectors, so a
+// single worker's arrays can become the mesh's without a copy.
+struct Output {
   std::vector<Vec3> positions;
   std::vector<Triangle> triangles;
-  /// The vertices on the item's faces, which neighbouring items may share: local ids in
-  /// increasing order, and their edge keys.
-  std::vector<std::uint32_t> shared;
+  std::vector<std::uint32_t> shared;  // per item: item-local ids of vertices on its faces
   std::vector<std::uint64_t> shared_keys;
 };
 
-// Thrown inside a worker when another one failed, so it unwinds without reporting.
-struct Abort {};
+// A thread's result for one work item, held in its worker's Output: vertices keyed by their
+// grid edge, triangles indexing them from 0, and the vertices on the item's faces, which
+// neighbouring items may share (item-local ids in increasing order, and their edge keys).
+struct Piece {
+  unsigned worker = 0;
+  std::size_t vertex_begin = 0, vertex_count = 0;
+  std::size_t triangle_begin = 0, triangle_count = 0;
+  std::size_t shared_begin = 0, shared_count = 0;
+};
 
 struct Context {
   Grid grid;
   std::shared_ptr<const field::Tape> tape;
   const std::atomic<bool>* cancel = nullptr;
   std::atomic<bool>* stop = nullptr;
-  double margin = 0;  // an interval must clear 0 by this much to prove a box
-  Box3 clip;          // the region asked for: a solid it cuts is capped on its faces
+  double margin = 0;       // an interval must clear 0 by this much to prove a box
+  Box3 clip;               // the region asked for: a solid it cuts is capped on its faces
+  bool specialize = true;  // octree boxes evaluate tapes specialised to them
 
   void poll() const {
     if (cancel && cancel->load(std::memory_order_relaxed)) {
@@ -264,13 +158,17 @@ struct Context {
     return false;
   }
 
-  Status classify(field::IntervalEvaluator& ie, const OctBox& b) const {
+  Box3 box_of(const OctBox& b) const {
     Box3 box;
     for (int a = 0; a < 3; ++a) {
       box.lo[a] = grid.coord(a, b.lo[a]);
       box.hi[a] = grid.coord(a, b.hi[a]);
     }
-    const field::Interval r = ie.eval(box);
+    return box;
+  }
+
+  Status classify(field::IntervalEvaluator& ie, const field::Tape& tape, const OctBox& b) const {
+    const field::Interval r = ie.eval(tape, box_of(b));
     // The margin keeps a proof valid for the rounded point values a neighbouring leaf computes
     // at the shared face; a NaN bound proves nothing and falls through.
     if (r.lo > margin) return Status::Outside;
@@ -278,23 +176,28 @@ struct Context {
     return Status::Crossed;
   }
 
+  // Child `oct` of `b` (octant bits x, y, z); false when clipping to the grid leaves nothing.
+  static bool child(const OctBox& b, int oct, OctBox& c) {
+    const int half = b.size / 2;
+    c.size = half;
+    c.inside = false;
+    for (int a = 0; a < 3; ++a) {
+      c.lo[a] = b.lo[a] + ((oct >> a) & 1) * half;
+      c.hi[a] = std::min(c.lo[a] + half, b.hi[a]);
+      if (c.lo[a] >= c.hi[a]) return false;
+    }
+    return true;
+  }
+
   // Appends the children of `b` that may hold surface, in a fixed order.
   void split(field::IntervalEvaluator& ie, const OctBox& b, std::vector<OctBox>& out) const {
-    const int half = b.size / 2;
     for (int oct = 0; oct < 8; ++oct) {
       OctBox c;
-      c.size = half;
-      bool empty = false;
-      for (int a = 0; a < 3; ++a) {
-        c.lo[a] = b.lo[a] + ((oct >> a) & 1) * half;
-        c.hi[a] = std::min(c.lo[a] + half, b.hi[a]);
-        if (c.lo[a] >= c.hi[a]) empty = true;
-      }
-      if (empty) continue;
+      if (!child(b, oct, c)) continue;
       if (b.inside) {
         c.inside = true;
       } else {
-        const Status s = classify(ie, c);
+        const Status s = classify(ie, *tape, c);
         if (s == Status::Outside) continue;
         c.inside = s == Status::Inside;
       }
@@ -314,36 +217,71 @@ struct Crossing {
 
 class Worker {
  public:
-  explicit Worker(const Context& ctx) : ctx_(ctx), ie_(ctx.tape), be_(ctx.tape) {}
+  Worker(const Context& ctx, unsigned id) : ctx_(ctx), id_(id), tapes_(kMaxDepth) {}
 
   field::IntervalEvaluator& interval() { return ie_; }
+  Output& output() { return out_; }
+  /// Room for about this many triangles before the first item (a guess: arrays still grow).
+  void reserve(std::size_t triangles) {
+    make_room(out_.triangles, triangles);
+    make_room(out_.positions, triangles / 2);
+  }
 
   Piece run(const OctBox& item) {
-    piece_ = Piece{};
     item_ = item;
-    crossings_.clear();
-    quads_.clear();
     map_.reset(1024);
-    walk(item);
-    place_vertices();
-    split_quads();
-    return std::move(piece_);
+    Piece piece;
+    piece.worker = id_;
+    piece.vertex_begin = item_vertex_begin_ = out_.positions.size();
+    piece.triangle_begin = out_.triangles.size();
+    piece.shared_begin = out_.shared.size();
+    const field::Tape* tape = ctx_.tape.get();
+    if (ctx_.specialize && !item.inside) {
+      ie_.eval(*tape, ctx_.box_of(item));
+      if (ie_.specialize(tapes_[0], kSpecializeRatio)) tape = &tapes_[0];
+    }
+    walk(item, *tape, 0);
+    piece.vertex_count = out_.positions.size() - piece.vertex_begin;
+    piece.triangle_count = out_.triangles.size() - piece.triangle_begin;
+    piece.shared_count = out_.shared.size() - piece.shared_begin;
+    return piece;
   }
 
  private:
-  void walk(const OctBox& b) {
+  // Depth-first in octant order (the order fixes the output). Each crossed box gets the tape
+  // specialised to it, when that drops enough, which its children then evaluate; tapes_[d]
+  // holds the one of the current box at depth d, overwritten only once its subtree is done.
+  void walk(const OctBox& b, const field::Tape& tape, int depth) {
     ctx_.poll();
     if (b.size <= kLeafCells) {
-      leaf(b);
+      leaf(b, tape);
       return;
     }
-    std::vector<OctBox> children;
-    children.reserve(8);
-    ctx_.split(ie_, b, children);
-    for (const OctBox& c : children) walk(c);
+    for (int oct = 0; oct < 8; ++oct) {
+      OctBox c;
+      if (!Context::child(b, oct, c)) continue;
+      const field::Tape* t = &tape;
+      if (b.inside) {
+        c.inside = true;
+      } else {
+        const Status s = ctx_.classify(ie_, tape, c);
+
+        if (s == Status::Outside) continue;
+        c.inside = s == Status::Inside;
+        if (!c.inside && ctx_.specialize && depth + 1 < kMaxDepth &&
+            ie_.specialize(tapes_[depth + 1], kSpecializeRatio)) {
+          t = &tapes_[depth + 1];
+        }
+      }
+      // A proven-inside box meets the surface only where the forced-outside layer cuts it.
+      if (c.inside && !ctx_.touches_boundary(c)) continue;
+      walk(c, *t, depth + 1);
+    }
   }
 
-  void leaf(const OctBox& b) {
+  // Everything of one leaf: its grid values, its tetrahedra's faces, their vertices placed on
+  // the surface and its quads split, so the leaf's scratch stays in the cache.
+  void leaf(const OctBox& b, const field::Tape& tape) {
     const Grid& g = ctx_.grid;
     const int m0 = b.hi[0] - b.lo[0] + 1, m1 = b.hi[1] - b.lo[1] + 1, m2 = b.hi[2] - b.lo[2] + 1;
     const std::size_t count = std::size_t(m0) * m1 * m2;
@@ -356,17 +294,21 @@ class Worker {
       xs_.resize(count);
       ys_.resize(count);
       zs_.resize(count);
+      // Rows of x from one table, so the fill vectorises; every coordinate is still the one
+      // g.coord() gives for its grid index.
+      axis_.resize(m0);
+      for (int i = 0; i < m0; ++i) axis_[i] = g.coord(0, b.lo[0] + i);
       std::size_t p = 0;
       for (int k = 0; k < m2; ++k) {
-        for (int j = 0; j < m1; ++j) {
-          for (int i = 0; i < m0; ++i, ++p) {
-            xs_[p] = g.coord(0, b.lo[0] + i);
-            ys_[p] = g.coord(1, b.lo[1] + j);
-            zs_[p] = g.coord(2, b.lo[2] + k);
-          }
+        const double z = g.coord(2, b.lo[2] + k);
+        for (int j = 0; j < m1; ++j, p += std::size_t(m0)) {
+          const double y = g.coord(1, b.lo[1] + j);
+          std::copy(axis_.begin(), axis_.end(), xs_.begin() + std::ptrdiff_t(p));
+          std::fill_n(ys_.begin() + std::ptrdiff_t(p), m0, y);
+          std::fill_n(zs_.begin() + std::ptrdiff_t(p), m0, z);
         }
       }
-      be_.eval(xs_, ys_, zs_, values_);
+      be_.eval(tape, xs_, ys_, zs_, values_);
       for (std::size_t q = 0; q < count; ++q) {
         if (std::isnan(values_[q])) throw_nan(Vec3(xs_[q], ys_[q], zs_[q]));
       }
@@ -384,6 +326,24 @@ class Worker {
     }
     if (!any_inside) return;
 
+    // Edges inside the leaf find their vertex in a per-leaf table (stamped, never cleared);
+    // only edges in the leaf's face planes, which other leaves share, go through the map.
+    if (++stamp_ == 0) {
+      std::fill(stamps_.begin(), stamps_.end(), 0u);
+      stamp_ = 1;
+    }
+    if (stamps_.size() < 8 * count) {
+      stamps_.resize(8 * count, 0u);
+      local_ids_.resize(8 * count);
+    }
+    leaf_ = b;
+    leaf_dims_ = {m0, m1, m2};
+    // At most 7 new vertices per grid point and 12 triangles per cell: no reallocation below.
+    make_room(out_.positions, 7 * count);
+    make_room(out_.triangles, 12 * std::size_t(m0 - 1) * (m1 - 1) * (m2 - 1));
+    crossings_.clear();
+    quads_.clear();
+    first_vertex_ = std::uint32_t(out_.positions.size() - item_vertex_begin_);
     std::array<std::size_t, 8> offset{};
     for (int c = 0; c < 8; ++c) {
       offset[c] = (c & 1) + std::size_t(m0) * (((c >> 1) & 1) + std::size_t(m1) * ((c >> 2) & 1));
@@ -396,7 +356,7 @@ class Worker {
           unsigned mask = 0;
           for (int c = 0; c < 8; ++c) mask |= unsigned(inside_[base + offset[c]]) << c;
           if (mask == 0 || mask == 255) continue;
-          const std::array<int, 3> cell = {b.lo[0] + i, b.lo[1] + j, b.lo[2] + k};
+          const std::array<int, 3> cell = {i, j, k};
           for (int t = 0; t < 6; ++t) {
             unsigned config = 0;
             for (int v = 0; v < 4; ++v) config |= ((mask >> kTetra[t][v]) & 1u) << v;
@@ -407,7 +367,7 @@ class Worker {
               ids[e] = vertex(cell, face.edges[e], base, offset, mask);
             }
             if (face.count == 3) {
-              piece_.triangles.push_back({ids[0], ids[1], ids[2]});
+              out_.triangles.push_back({ids[0], ids[1], ids[2]});
             } else {
               quads_.push_back(ids);
             }
@@ -415,26 +375,42 @@ class Worker {
         }
       }
     }
+    place_vertices(tape);
+    split_quads();
   }
 
-  // The local vertex of a cube edge, created (with its pending crossing) on first use.
+  // The item-local vertex of a cube edge, created (with its pending crossing) on first use.
+  // `cell` is the cube's corner 0 in leaf coordinates.
   std::uint32_t vertex(const std::array<int, 3>& cell, CubeEdge e, std::size_t base,
                        const std::array<std::size_t, 8>& offset, unsigned mask) {
-    const Grid& g = ctx_.grid;
-    const int i = cell[0] + (e.lo & 1), j = cell[1] + ((e.lo >> 1) & 1),
-              k = cell[2] + ((e.lo >> 2) & 1);
-    const std::uint64_t key = (g.point_index(i, j, k) << 3) | unsigned(e.hi ^ e.lo);
-    bool inserted = false;
-    const auto id = map_.find_or_insert(key, std::uint32_t(crossings_.size()), inserted);
-    if (!inserted) return id;
     const int d = e.hi ^ e.lo;
-    // Only an edge lying in a face plane of the item can belong to another item's cells.
-    const std::array<int, 3> at = {i, j, k};
+    const std::array<int, 3> at = {cell[0] + (e.lo & 1), cell[1] + ((e.lo >> 1) & 1),
+                                   cell[2] + ((e.lo >> 2) & 1)};
+    bool on_face = false;
     for (int a = 0; a < 3; ++a) {
-      if (((d >> a) & 1) == 0 && (at[a] == item_.lo[a] || at[a] == item_.hi[a])) {
-        piece_.shared.push_back(id);
-        piece_.shared_keys.push_back(key);
-        break;
+      on_face = on_face || (((d >> a) & 1) == 0 && (at[a] == 0 || at[a] == leaf_dims_[a] - 1));
+    }
+    const std::uint32_t fresh = first_vertex_ + std::uint32_t(crossings_.size());
+    const Grid& g = ctx_.grid;
+    const int i = leaf_.lo[0] + at[0], j = leaf_.lo[1] + at[1], k = leaf_.lo[2] + at[2];
+    if (!on_face) {
+      const std::size_t slot = 8 * (base + offset[e.lo]) + std::size_t(d);
+      if (stamps_[slot] == stamp_) return local_ids_[slot];
+      stamps_[slot] = stamp_;
+      local_ids_[slot] = fresh;
+    } else {
+      const std::uint64_t key = (g.point_index(i, j, k) << 3) | unsigned(d);
+      bool inserted = false;
+      const auto id = map_.find_or_insert(key, fresh, inserted);
+      if (!inserted) return id;
+      // Only an edge lying in a face plane of the item can belong to another item's cells.
+      for (int a = 0; a < 3; ++a) {
+        const int w = a == 0 ? i : (a == 1 ? j : k);
+        if (((d >> a) & 1) == 0 && (w == item_.lo[a] || w == item_.hi[a])) {
+          out_.shared.push_back(fresh);
+          out_.shared_keys.push_back(key);
+          break;
+        }
       }
     }
     const Vec3 p_lo = g.point(i, j, k);
@@ -446,52 +422,74 @@ class Worker {
     } else {
       c = {p_hi, p_lo, f_hi, f_lo, 1.0};
     }
-    if (ctx_.grid.on_boundary(i, j, k) ||
-        ctx_.grid.on_boundary(i + (d & 1), j + ((d >> 1) & 1), k + ((d >> 2) & 1))) {
+    if (g.on_boundary(i, j, k) ||
+        g.on_boundary(i + (d & 1), j + ((d >> 1) & 1), k + ((d >> 2) & 1))) {
       c.t_max = ctx_.exit_parameter(c.a, c.b);
     }
     crossings_.push_back(c);
-    return id;
+    return fresh;
   }
 
-  // Moves every pending crossing onto the surface along its edge: Illinois (regula falsi that
-  // halves a stale end), all crossings of the piece evaluated as one batch per step.
-  void place_vertices() {
+  // Moves the leaf's new crossings onto the surface along their edges: Illinois (regula falsi
+  // that halves a stale end), all of them evaluated as one batch per step with the leaf's tape,
+  // which is exact on the leaf's closed box; points are clamped to their edge's box so that
+  // rounding never takes one outside it.
+  void place_vertices(const field::Tape& tape) {
     const std::size_t n = crossings_.size();
-    piece_.positions.resize(n);
-    std::vector<double> t_lo(n, 0.0), t_hi(n, 1.0), f_lo(n), f_hi(n), t_out(n, 0.5);
-    std::vector<signed char> last(n, 0);
-    std::vector<std::uint32_t> active;
-    active.reserve(n);
+
+    const std::size_t at = out_.positions.size();
+    out_.positions.resize(at + n);
+    if (n == 0) return;
+    t_lo_.assign(n, 0.0);
+    t_hi_.assign(n, 1.0);
+    f_lo_.resize(n);
+    f_hi_.resize(n);
+    t_out_.assign(n, 0.5);
+    last_.assign(n, 0);
+    active_.clear();
+    const Crossing* cr = crossings_.data();
     for (std::size_t q = 0; q < n; ++q) {
-      f_lo[q] = crossings_[q].fa;
-      f_hi[q] = crossings_[q].fb;
-      if (crossings_[q].fb < 0) {
-        t_out[q] = crossings_[q].t_max;  // forced outside, field negative: only the cut is here
-      } else if (f_hi[q] == 0) {
-        t_out[q] = 1.0;  // the root is the outside end itself; a secant would never get there
+      f_lo_[q] = cr[q].fa;
+      f_hi_[q] = cr[q].fb;
+      if (cr[q].fb < 0) {
+        t_out_[q] = cr[q].t_max;  // forced outside, field negative: only the cut is here
+      } else if (f_hi_[q] == 0) {
+        t_out_[q] = 1.0;  // the root is the outside end itself; a secant would never get there
       } else {
-        active.push_back(std::uint32_t(q));
+        active_.push_back(std::uint32_t(q));
       }
     }
     const auto estimate = [&](std::size_t q) {
-      const double t = t_lo[q] - f_lo[q] * (t_hi[q] - t_lo[q]) / (f_hi[q] - f_lo[q]);
+      const double t = t_lo_[q] - f_lo_[q] * (t_hi_[q] - t_lo_[q]) / (f_hi_[q] - f_lo_[q]);
       // Infinite or equal ends give no secant: bisect.
-      return std::isfinite(t) && t > t_lo[q] && t < t_hi[q] ? t : 0.5 * (t_lo[q] + t_hi[q]);
+      return std::isfinite(t) && t > t_lo_[q] && t < t_hi_[q] ? t : 0.5 * (t_lo_[q] + t_hi_[q]);
     };
-    std::vector<double> ts;
-    for (int step = 0; step < kRefineSteps && !active.empty(); ++step) {
-      ctx_.poll();
-      const std::size_t m = active.size();
+    // Where the field has a kink on the edge (a CSG edge, a blend's end) the secant can creep
+    // towards the root from one side: after three moves of the same end, bisect instead, so the
+    // bracket at least halves every four steps.
+    const auto next_point = [&](std::size_t q) {
+      return std::abs(last_[q]) >= 3 ? 0.5 * (t_lo_[q] + t_hi_[q]) : estimate(q);
+    };
+    const auto on_edge = [&](std::size_t q, double t) {
+      const Vec3 &a = cr[q].a, &b = cr[q].b;
+      const Vec3 p = a + t * (b - a);
+      return Vec3(std::clamp(p.x(), std::min(a.x(), b.x()), std::max(a.x(), b.x())),
+                  std::clamp(p.y(), std::min(a.y(), b.y()), std::max(a.y(), b.y())),
+                  std::clamp(p.z(), std::min(a.z(), b.z()), std::max(a.z(), b.z())));
+    };
+    if (!active_.empty() && leaf_.inside) be_.set_tape(tape);  // else set by the grid's eval
+    for (int step = 0; step < kRefineSteps && !active_.empty(); ++step) {
+      const std::size_t m = active_.size();
+
       xs_.resize(m);
       ys_.resize(m);
       zs_.resize(m);
       values_.resize(m);
-      ts.resize(m);
+      ts_.resize(m);
       for (std::size_t r = 0; r < m; ++r) {
-        const std::size_t q = active[r];
-        ts[r] = estimate(q);
-        const Vec3 p = crossings_[q].a + ts[r] * (crossings_[q].b - crossings_[q].a);
+        const std::size_t q = active_[r];
+        ts_[r] = next_point(q);
+        const Vec3 p = on_edge(q, ts_[r]);
         xs_[r] = p.x();
         ys_[r] = p.y();
         zs_[r] = p.z();
@@ -500,48 +498,55 @@ class Worker {
                std::span<const double>(zs_.data(), m), std::span<double>(values_.data(), m));
       std::size_t kept = 0;
       for (std::size_t r = 0; r < m; ++r) {
-        const std::size_t q = active[r];
+        const std::size_t q = active_[r];
         const double f = values_[r];
         if (std::isnan(f)) throw_nan(Vec3(xs_[r], ys_[r], zs_[r]));
         if (f < 0) {
-          t_lo[q] = ts[r];
-          f_lo[q] = f;
-          if (last[q] < 0) f_hi[q] *= 0.5;
-          last[q] = -1;
+          t_lo_[q] = ts_[r];
+          f_lo_[q] = f;
+          if (last_[q] < 0) f_hi_[q] *= 0.5;
+          last_[q] = last_[q] < 0 ? std::max(last_[q] - 1, -100) : -1;
         } else {
-          t_hi[q] = ts[r];
-          f_hi[q] = f;
-          if (last[q] > 0) f_lo[q] *= 0.5;
-          last[q] = 1;
+          t_hi_[q] = ts_[r];
+          f_hi_[q] = f;
+          if (last_[q] > 0) f_lo_[q] *= 0.5;
+          last_[q] = last_[q] > 0 ? std::min(last_[q] + 1, 100) : 1;
         }
-        if (f == 0 || t_hi[q] - t_lo[q] < 1e-9) {
-          t_out[q] = ts[r];
+        // Done when the next secant step would move the point by less than kRefineTolerance
+        // edge lengths (it is then taken without evaluating it: its error is about that
+        // step squared over the curvature radius), or the bracket itself is that small.
+        const double slope = (f_hi_[q] - f_lo_[q]) / (t_hi_[q] - t_lo_[q]);
+        if (f == 0) {
+          t_out_[q] = ts_[r];
+        } else if (std::abs(f) < kRefineTolerance * slope ||
+                   t_hi_[q] - t_lo_[q] < kRefineTolerance) {
+          t_out_[q] = estimate(q);
         } else {
-          active[kept++] = std::uint32_t(q);
+          active_[kept++] = std::uint32_t(q);
         }
       }
-      active.resize(kept);
+      active_.resize(kept);
     }
-    for (std::uint32_t q : active) t_out[q] = estimate(q);
+    for (std::uint32_t q : active_) t_out_[q] = estimate(q);
+    Vec3* out = out_.positions.data() + at;
     for (std::size_t q = 0; q < n; ++q) {
       // Clamped away from the corners so no triangle collapses to a line.
-      const double t =
-          std::clamp(std::min(t_out[q], crossings_[q].t_max), kEdgeMin, 1.0 - kEdgeMin);
-      piece_.positions[q] = crossings_[q].a + t * (crossings_[q].b - crossings_[q].a);
+      const double t = std::clamp(std::min(t_out_[q], cr[q].t_max), kEdgeMin, 1.0 - kEdgeMin);
+      out[q] = on_edge(q, t);
     }
   }
 
   // Quads split along their shorter diagonal, for better-shaped triangles; either diagonal
   // lies inside its tetrahedron, so the choice never affects the topology.
   void split_quads() {
-    const auto& p = piece_.positions;
+    const Vec3* p = out_.positions.data() + item_vertex_begin_;
     for (const auto& q : quads_) {
       if ((p[q[0]] - p[q[2]]).squaredNorm() <= (p[q[1]] - p[q[3]]).squaredNorm()) {
-        piece_.triangles.push_back({q[0], q[1], q[2]});
-        piece_.triangles.push_back({q[0], q[2], q[3]});
+        out_.triangles.push_back({q[0], q[1], q[2]});
+        out_.triangles.push_back({q[0], q[2], q[3]});
       } else {
-        piece_.triangles.push_back({q[1], q[2], q[3]});
-        piece_.triangles.push_back({q[1], q[3], q[0]});
+        out_.triangles.push_back({q[1], q[2], q[3]});
+        out_.triangles.push_back({q[1], q[3], q[0]});
       }
     }
   }
@@ -554,15 +559,27 @@ class Worker {
   }
 
   const Context& ctx_;
+  unsigned id_ = 0;
   field::IntervalEvaluator ie_;
   field::BatchEvaluator be_;
-  Piece piece_;
+  std::vector<field::Tape> tapes_;  // by depth below the item; never resized while walking
+  Output out_;
   OctBox item_;
-  KeyMap map_;
-  std::vector<Crossing> crossings_;
+  std::size_t item_vertex_begin_ = 0;  // the item's first vertex in out_.positions
+  KeyMap map_;                         // vertices on leaf faces, by edge key
+  OctBox leaf_;
+  std::array<int, 3> leaf_dims_{};                 // grid points of the leaf per axis
+  std::uint32_t first_vertex_ = 0;                 // item-local id of the leaf's first new vertex
+  std::vector<std::uint32_t> stamps_, local_ids_;  // per leaf point and edge direction
+  std::uint32_t stamp_ = 0;
+  std::vector<Crossing> crossings_;  // the leaf's new vertices, waiting for their positions
   std::vector<std::array<std::uint32_t, 4>> quads_;
-  std::vector<double> xs_, ys_, zs_, values_;
+  std::vector<double> xs_, ys_, zs_, values_, axis_;
   std::vector<std::uint8_t> inside_;
+  // place_vertices() scratch
+  std::vector<double> t_lo_, t_hi_, f_lo_, f_hi_, t_out_, ts_;
+  std::vector<int> last_;  // per crossing: moves of the same end in a row, + for hi, - for lo
+  std::vector<std::uint32_t> active_;
 };
 
 // ---- setup -------------------------------------------------------------------------------------
@@ -647,63 +664,15 @@ Grid make_grid(const model::Shape& shape, const MeshOptions& options, Box3& clip
   return g;
 }
 
-// Runs body(thread, i) for every i < count on `threads` threads, the caller being thread 0;
-// the caller calls tick(items done) between its items and while it waits for the others.
-// The first failure stops everyone and is rethrown; a cancel is checked as items finish.
-template <typename Body, typename Tick>
-void parallel_for(unsigned threads, std::size_t count, std::atomic<bool>& stop, const Context& ctx,
-                  Body&& body, Tick&& tick) {
-  std::atomic<std::size_t> next{0}, done{0};
-  std::atomic<unsigned> running{0};
-  std::mutex failure_mutex;
-  std::exception_ptr failure;
-  const auto work = [&](unsigned t) {
-    try {
-      for (std::size_t i; !stop.load() && (i = next.fetch_add(1)) < count;) {
-        body(t, i);
-        done.fetch_add(1);
-        if (t == 0) tick(done.load());
-      }
-    } catch (const Abort&) {
-    } catch (...) {
-      std::lock_guard lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      stop.store(true);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) {
-    running.fetch_add(1);
-    try {
-      pool.emplace_back([&, t] {
-        work(t);
-        running.fetch_sub(1);
-      });
-    } catch (...) {
-      running.fetch_sub(1);  // no thread: the others take its share
-      break;
-    }
-  }
-  work(0);
-  while (running.load() > 0) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (ctx.cancel && ctx.cancel->load()) stop.store(true);
-    try {
-      tick(done.load());
-    } catch (...) {
-      std::lock_guard lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      stop.store(true);
-    }
-  }
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-  ctx.poll();  // a cancel seen only while waiting
-}
-
 }  // namespace
 
 TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
+  // Parametric surfaces that bound a solid are tessellated directly (parametric_mesher.hpp).
+  if (options.region.is_empty() && options.threads >= 0 && prefers_direct_tessellation(shape)) {
+    return mesh_parametric(
+        shape,
+        {.resolution = options.resolution, .progress = options.progress, .cancel = options.cancel});
+  }
   Context ctx;
   ctx.grid = make_grid(shape, options, ctx.clip);
   ctx.tape = field::compile(shape);
@@ -711,6 +680,7 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   std::atomic<bool> stop{false};
   ctx.stop = &stop;
   ctx.margin = 1e-7 * ctx.grid.h;
+  ctx.specialize = options.specialize_tapes;
   const Grid& g = ctx.grid;
   if (options.threads < 0) {
     throw_out_of_range("mesh_shape", "threads", options.threads, "threads >= 0 (0 = all cores)");
@@ -726,13 +696,15 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   unsigned threads = options.threads > 0 ? unsigned(options.threads)
                                          : std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::unique_ptr<Worker>> workers;
-  workers.push_back(std::make_unique<Worker>(ctx));
+  const std::size_t chunks = 64;  // of a large level split by several threads
+  const unsigned split_threads = std::min<unsigned>(threads, chunks);
+  for (unsigned t = 0; t < split_threads; ++t) workers.push_back(std::make_unique<Worker>(ctx, t));
   field::IntervalEvaluator& ie = workers[0]->interval();
   OctBox root;
   root.hi = g.n;
   root.size = kLeafCells;
   while (root.size < std::max({g.n[0], g.n[1], g.n[2]})) root.size *= 2;
-  const Status root_status = ctx.classify(ie, root);
+  const Status root_status = ctx.classify(ie, *ctx.tape, root);
   const auto no_surface = [] {
     return Error(ErrorCode::InvalidParameter, "region",
                  "mesh_shape: no surface in the region: the field is positive everywhere in it");
@@ -747,7 +719,21 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
     ctx.poll();
     std::vector<OctBox> next;
     next.reserve(level.size() * 8);
-    for (const OctBox& b : level) ctx.split(ie, b, next);
+    if (split_threads == 1 || level.size() < 256) {
+      for (const OctBox& b : level) ctx.split(ie, b, next);
+    } else {
+      // Large levels are split by all threads, in chunks whose children are joined in order.
+      std::vector<std::vector<OctBox>> parts(chunks);
+      parallel_for(
+          split_threads, chunks, stop, ctx,
+          [&](unsigned t, std::size_t c) {
+            const std::size_t lo = level.size() * c / chunks, hi = level.size() * (c + 1) / chunks;
+            for (std::size_t i = lo; i < hi; ++i)
+              ctx.split(workers[t]->interval(), level[i], parts[c]);
+          },
+          [](std::size_t) {});
+      for (const auto& part : parts) next.insert(next.end(), part.begin(), part.end());
+    }
     if (next.empty()) throw no_surface();
     level = std::move(next);
   }
@@ -770,20 +756,28 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   report(0.02);
 
   threads = unsigned(std::min<std::size_t>(threads, items.size()));
-  for (unsigned t = 1; t < threads; ++t) workers.push_back(std::make_unique<Worker>(ctx));
+  while (workers.size() < threads)
+    workers.push_back(std::make_unique<Worker>(ctx, unsigned(workers.size())));
+  // About 7 triangles per surface cell (6 on a sphere, 7.7 on the bearing at coarse cells),
+  // shared by the threads; room only costs address space until it is written.
+  // Worker 0's arrays may end up holding the whole mesh.
+  for (unsigned t = 0; t < threads; ++t) {
+    workers[t]->reserve(std::size_t(9 * surface_cells / (t == 0 ? 1 : threads)) + 4096);
+  }
   // Pieces are stored at their item's index, so the merge sees one order for any threads.
   std::vector<Piece> pieces(items.size());
   parallel_for(
       threads, items.size(), stop, ctx,
       [&](unsigned t, std::size_t i) { pieces[i] = workers[t]->run(items[i]); },
-      [&](std::size_t done) { report(0.02 + 0.88 * double(done) / double(items.size())); });
+      [&](std::size_t done) { report(0.02 + 0.88 * double(done) / double(items.size())); },
+      /*both_ends=*/true);
 
   // Weld, first pass (serial, only vertices on item faces): a shared edge keeps the number it
   // got in the first piece that has it; the other vertices are numbered in piece order.
   std::size_t shared = 0, triangle_count = 0;
   for (const Piece& p : pieces) {
-    shared += p.shared.size();
-    triangle_count += p.triangles.size();
+    shared += p.shared_count;
+    triangle_count += p.triangle_count;
   }
   if (triangle_count == 0) {
     throw Error(ErrorCode::InvalidParameter, "region",
@@ -795,16 +789,19 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
     KeyMap weld(shared);
     for (std::size_t i = 0; i < pieces.size(); ++i) {
       const Piece& p = pieces[i];
+      const Output& o = workers[p.worker]->output();
+      const std::uint32_t* ids = o.shared.data() + p.shared_begin;
+      const std::uint64_t* keys = o.shared_keys.data() + p.shared_begin;
       std::size_t repeats = 0;
-      shared_index[i].resize(p.shared.size());
-      for (std::size_t j = 0; j < p.shared.size(); ++j) {
-        const std::size_t fresh = vertex_base[i] + p.shared[j] - repeats;
+      shared_index[i].resize(p.shared_count);
+      for (std::size_t j = 0; j < p.shared_count; ++j) {
+        const std::size_t fresh = vertex_base[i] + ids[j] - repeats;
         bool inserted = false;
-        shared_index[i][j] = weld.find_or_insert(p.shared_keys[j], std::uint32_t(fresh), inserted);
+        shared_index[i][j] = weld.find_or_insert(keys[j], std::uint32_t(fresh), inserted);
         if (!inserted) ++repeats;
       }
-      vertex_base[i + 1] = vertex_base[i] + p.positions.size() - repeats;
-      triangle_base[i + 1] = triangle_base[i] + p.triangles.size();
+      vertex_base[i + 1] = vertex_base[i] + p.vertex_count - repeats;
+      triangle_base[i + 1] = triangle_base[i] + p.triangle_count;
       if (vertex_base[i + 1] >= std::numeric_limits<std::uint32_t>::max()) {
         throw Error(ErrorCode::InvalidParameter, "resolution",
                     "mesh_shape: resolution " + format_number(g.h) +
@@ -814,33 +811,99 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   }
   report(0.92);
 
-  // Second pass (parallel, by piece): copy positions and renumber triangles into place.
+  // Second pass (by piece): copy positions and renumber triangles into place. When worker 0
+  // holds the first pieces in item order and no others (one thread; or two, which take items
+  // from both ends), those are compacted where they are (a vertex only ever moves down, a
+  // triangle stays), the others' are appended, and its arrays become the mesh's: the only new
+  // memory is the appended part. Otherwise every piece is copied into a new mesh.
+  const std::size_t vertex_total = vertex_base.back(), triangle_total = triangle_base.back();
+  std::size_t prefix = 0;
+  while (prefix < pieces.size() && pieces[prefix].worker == 0) ++prefix;
+  bool in_place = true;
+  for (std::size_t i = prefix; i < pieces.size(); ++i) in_place = in_place && pieces[i].worker != 0;
+  std::vector<std::vector<std::uint32_t>> remaps(threads);
   TriMesh mesh;
-  mesh.vertices.resize(vertex_base.back());
-  mesh.triangles.resize(triangle_base.back());
-  parallel_for(
-      threads, pieces.size(), stop, ctx,
-      [&](unsigned, std::size_t i) {
-        Piece& p = pieces[i];
-        std::vector<std::uint32_t> remap(p.positions.size());
-        std::size_t next = vertex_base[i], j = 0;
-        for (std::size_t v = 0; v < p.positions.size(); ++v) {
-          if (j < p.shared.size() && p.shared[j] == v) {
-            remap[v] = shared_index[i][j++];
-            if (remap[v] != next) continue;  // welded to an earlier piece's vertex
+  Output& first = workers[0]->output();
+  Vec3* vertices = nullptr;
+  Triangle* triangles = nullptr;
+  if (in_place) {
+    make_room(first.positions, vertex_total - std::min(vertex_total, first.positions.size()));
+    make_room(first.triangles, triangle_total - first.triangles.size());
+    vertices = first.positions.data();
+    triangles = first.triangles.data();
+  } else {
+    mesh.vertices.reserve(vertex_total);
+    mesh.triangles.reserve(triangle_total);
+    advise_huge_pages(mesh.vertices.data(), vertex_total * sizeof(Vec3));
+    advise_huge_pages(mesh.triangles.data(), triangle_total * sizeof(Triangle));
+    mesh.vertices.resize(vertex_total);
+    mesh.triangles.resize(triangle_total);
+    vertices = mesh.vertices.data();
+    triangles = mesh.triangles.data();
+  }
+  const auto merge_piece = [&](unsigned t, std::size_t i) {
+    const Piece& p = pieces[i];
+    const Output& o = workers[p.worker]->output();
+    const Vec3* positions = o.positions.data() + p.vertex_begin;
+    const std::uint32_t* shared_ids = o.shared.data() + p.shared_begin;
+    std::vector<std::uint32_t>& remap = remaps[t];
+    remap.resize(p.vertex_count);
+    std::size_t next = vertex_base[i], j = 0;
+    for (std::size_t v = 0; v < p.vertex_count; ++v) {
+      if (j < p.shared_count && shared_ids[j] == v) {
+        remap[v] = shared_index[i][j++];
+        if (remap[v] != next) continue;  // welded to an earlier piece's vertex
+      } else {
+        remap[v] = std::uint32_t(next);
+      }
+      vertices[next++] = positions[v];
+    }
+    const Triangle* in = o.triangles.data() + p.triangle_begin;
+    Triangle* out = triangles + triangle_base[i];
+    for (std::size_t k = 0; k < p.triangle_count; ++k) {
+      const Triangle tri = in[k];
+      out[k] = {remap[tri[0]], remap[tri[1]], remap[tri[2]]};
+    }
+  };
+  const auto tick_from = [&](std::size_t before) {
+    return [&, before](std::size_t done) {
+      report(0.92 + 0.08 * double(before + done) / double(pieces.size()));
+    };
+  };
+  if (in_place) {
+    // Worker 0's own pieces first, in order (each moves into room its predecessors freed),
+    // while the other thread lays out the room for the rest; then the rest in parallel.
+    // (The two tasks touch disjoint memory: the triangle array is only grown within its
+    // capacity, past the elements the first task rewrites through a pointer.)
+    parallel_for(
+        std::min(threads, 2u), 2, stop, ctx,
+        [&](unsigned, std::size_t task) {
+          if (task == 0) {
+            for (std::size_t i = 0; i < prefix; ++i) {
+              ctx.poll();
+              merge_piece(0, i);
+            }
           } else {
-            remap[v] = std::uint32_t(next);
+            first.triangles.resize(triangle_total);
           }
-          mesh.vertices[next++] = p.positions[v];
-        }
-        Triangle* out = mesh.triangles.data() + triangle_base[i];
-        for (const Triangle& t : p.triangles) *out++ = {remap[t[0]], remap[t[1]], remap[t[2]]};
-        p = Piece{};
-      },
-      [&](std::size_t done) { report(0.92 + 0.08 * double(done) / double(pieces.size())); });
+        },
+        [](std::size_t) {});
+    first.positions.resize(vertex_total);  // Vec3 leaves new elements uninitialised
+    first.triangles.resize(triangle_total);
+    parallel_for(
+        threads, pieces.size() - prefix, stop, ctx,
+        [&](unsigned t, std::size_t i) { merge_piece(t, prefix + i); }, tick_from(prefix));
+    mesh.vertices = std::move(first.positions);
+    mesh.triangles = std::move(first.triangles);
+  } else {
+    parallel_for(threads, pieces.size(), stop, ctx, merge_piece, tick_from(0));
+  }
+  for (auto& w : workers) w->output() = Output{};  // the pieces are in the mesh now
   if (options.sharp_features) {
     detail::sharpen_features(mesh, ctx.tape,
-                             {.origin = g.origin, .h = g.h, .feature_angle_deg = options.feature_angle,
+                             {.origin = g.origin,
+                              .h = g.h,
+                              .feature_angle_deg = options.feature_angle,
                               .threads = threads});
   }
   report(1.0);

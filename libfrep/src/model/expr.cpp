@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "frep/error.hpp"
@@ -229,35 +230,84 @@ const Expr& Expr::arg(int i) const {
   return node_->args.at(std::size_t(i));
 }
 
-double evaluate(const Expr& e, double x, double y, double z) {
+namespace {
+// Walks memoised by node: formulas share subterms, so a tree walk could be exponential.
+double evaluate_memo(const Expr& e, double x, double y, double z,
+                     std::unordered_map<const ExprNode*, double>& memo) {
+  if (auto it = memo.find(e.id()); it != memo.end()) return it->second;
+  double r = 0;
   switch (e.op()) {
     case ExprOp::Const:
     case ExprOp::Param:
-      return e.value();
+      r = e.value();
+      break;
     case ExprOp::Var:
       switch (e.variable()) {
         case Var::X:
         case Var::U:
-          return x;
+          r = x;
+          break;
         case Var::Y:
         case Var::V:
-          return y;
+          r = y;
+          break;
         case Var::Z:
-          return z;
+          r = z;
+          break;
       }
-      return 0;
+      break;
+    default:
+      r = e.arity() == 1 ? apply_unary(e.op(), evaluate_memo(e.arg(0), x, y, z, memo))
+                         : apply_binary(e.op(), evaluate_memo(e.arg(0), x, y, z, memo),
+                                        evaluate_memo(e.arg(1), x, y, z, memo));
+  }
+  memo.emplace(e.id(), r);
+  return r;
+}
+
+bool uses_memo(const Expr& e, Var v, std::unordered_map<const ExprNode*, bool>& memo) {
+  if (auto it = memo.find(e.id()); it != memo.end()) return it->second;
+  bool r = e.op() == ExprOp::Var && e.variable() == v;
+  for (int i = 0; i < e.arity() && !r; ++i) r = uses_memo(e.arg(i), v, memo);
+  memo.emplace(e.id(), r);
+  return r;
+}
+
+struct PairHash {
+  std::size_t operator()(const std::pair<const ExprNode*, const ExprNode*>& p) const {
+    return std::hash<const void*>()(p.first) * 31 + std::hash<const void*>()(p.second);
+  }
+};
+
+bool equal_memo(const Expr& a, const Expr& b,
+                std::unordered_set<std::pair<const ExprNode*, const ExprNode*>, PairHash>& same) {
+  if (a.id() == b.id() || same.count({a.id(), b.id()})) return true;
+  if (a.op() != b.op() || a.arity() != b.arity()) return false;
+  switch (a.op()) {
+    case ExprOp::Const:
+      return a.value() == b.value();
+    case ExprOp::Param:
+      return a.name() == b.name() && a.value() == b.value();
+    case ExprOp::Var:
+      return a.variable() == b.variable();
     default:
       break;
   }
-  if (e.arity() == 1) return apply_unary(e.op(), evaluate(e.arg(0), x, y, z));
-  return apply_binary(e.op(), evaluate(e.arg(0), x, y, z), evaluate(e.arg(1), x, y, z));
+  for (int i = 0; i < a.arity(); ++i)
+    if (!equal_memo(a.arg(i), b.arg(i), same)) return false;
+  same.insert({a.id(), b.id()});
+  return true;
+}
+}  // namespace
+
+double evaluate(const Expr& e, double x, double y, double z) {
+  std::unordered_map<const ExprNode*, double> memo;
+  return evaluate_memo(e, x, y, z, memo);
 }
 
 bool uses_variable(const Expr& e, Var v) {
-  if (e.op() == ExprOp::Var) return e.variable() == v;
-  for (int i = 0; i < e.arity(); ++i)
-    if (uses_variable(e.arg(i), v)) return true;
-  return false;
+  std::unordered_map<const ExprNode*, bool> memo;
+  return uses_memo(e, v, memo);
 }
 
 namespace {
@@ -284,21 +334,8 @@ Expr bind_params(const Expr& e, const std::map<std::string, double>& values) {
 }
 
 bool equal(const Expr& a, const Expr& b) {
-  if (a.id() == b.id()) return true;
-  if (a.op() != b.op() || a.arity() != b.arity()) return false;
-  switch (a.op()) {
-    case ExprOp::Const:
-      return a.value() == b.value();
-    case ExprOp::Param:
-      return a.name() == b.name() && a.value() == b.value();
-    case ExprOp::Var:
-      return a.variable() == b.variable();
-    default:
-      break;
-  }
-  for (int i = 0; i < a.arity(); ++i)
-    if (!equal(a.arg(i), b.arg(i))) return false;
-  return true;
+  std::unordered_set<std::pair<const ExprNode*, const ExprNode*>, PairHash> same;
+  return equal_memo(a, b, same);
 }
 
 namespace {

@@ -29,8 +29,16 @@ Shape make_shape(NodeKind kind, std::vector<double> params, std::vector<Shape> c
   return Shape(std::move(n));
 }
 
-bool equal(const Shape& a, const Shape& b) {
-  if (a.id() == b.id()) return true;
+namespace {
+struct NodePairHash {
+  std::size_t operator()(const std::pair<const Node*, const Node*>& p) const {
+    return std::hash<const void*>()(p.first) * 31 + std::hash<const void*>()(p.second);
+  }
+};
+using SamePairs = std::unordered_set<std::pair<const Node*, const Node*>, NodePairHash>;
+
+bool equal_memo(const Shape& a, const Shape& b, SamePairs& same) {
+  if (a.id() == b.id() || same.count({a.id(), b.id()})) return true;
   const Node& x = a.node();
   const Node& y = b.node();
   if (x.kind != y.kind || x.params != y.params || x.children.size() != y.children.size() ||
@@ -40,8 +48,15 @@ bool equal(const Shape& a, const Shape& b) {
   for (std::size_t i = 0; i < x.exprs.size(); ++i)
     if (!equal(x.exprs[i], y.exprs[i])) return false;
   for (std::size_t i = 0; i < x.children.size(); ++i)
-    if (!equal(x.children[i], y.children[i])) return false;
+    if (!equal_memo(x.children[i], y.children[i], same)) return false;
+  same.insert({a.id(), b.id()});
   return true;
+}
+}  // namespace
+
+bool equal(const Shape& a, const Shape& b) {
+  SamePairs same;
+  return equal_memo(a, b, same);
 }
 
 namespace {
@@ -66,16 +81,19 @@ void dump(std::ostream& os, const Shape& s, int depth) {
 }  // namespace
 
 namespace {
-void collect(const Expr& e, std::map<std::string, double>& out) {
+// Both walks visit each shared node once (a tree walk of a DAG can be exponential).
+void collect(const Expr& e, std::unordered_set<const void*>& seen,
+             std::map<std::string, double>& out) {
+  if (!seen.insert(e.id()).second) return;
   if (e.op() == ExprOp::Param) out.emplace(e.name(), e.value());
-  for (int i = 0; i < e.arity(); ++i) collect(e.arg(i), out);
+  for (int i = 0; i < e.arity(); ++i) collect(e.arg(i), seen, out);
 }
 
 void collect(const Shape& s, std::unordered_set<const Node*>& seen,
-             std::map<std::string, double>& out) {
+             std::unordered_set<const void*>& seen_exprs, std::map<std::string, double>& out) {
   if (!seen.insert(s.id()).second) return;
-  for (const auto& e : s.exprs()) collect(e, out);
-  for (const auto& c : s.children()) collect(c, seen, out);
+  for (const auto& e : s.exprs()) collect(e, seen_exprs, out);
+  for (const auto& c : s.children()) collect(c, seen, seen_exprs, out);
 }
 
 Shape rebind(const Shape& s, const std::map<std::string, double>& values,
@@ -102,8 +120,9 @@ Shape rebind(const Shape& s, const std::map<std::string, double>& values,
 
 std::map<std::string, double> formula_params(const Shape& s) {
   std::unordered_set<const Node*> seen;
+  std::unordered_set<const void*> seen_exprs;
   std::map<std::string, double> out;
-  collect(s, seen, out);
+  collect(s, seen, seen_exprs, out);
   return out;
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "frep/field/interval.hpp"
@@ -14,6 +15,8 @@ namespace frep::field {
 
 class IntervalEvaluator {
  public:
+  /// An evaluator without a tape of its own: use the eval() that takes one.
+  IntervalEvaluator();
   explicit IntervalEvaluator(std::shared_ptr<const Tape> tape);
   ~IntervalEvaluator();
   IntervalEvaluator(IntervalEvaluator&&) noexcept;
@@ -21,6 +24,18 @@ class IntervalEvaluator {
 
   /// Bounds of F over `box` (which must be non-empty; infinite sides are allowed).
   Interval eval(const Box3& box);
+  /// Bounds over `box` of any tape (for example a specialised one); the scratch grows to fit.
+  /// `tape` must stay alive until the next eval if specialize() or registers() are used.
+  Interval eval(const Tape& tape, const Box3& box);
+
+  /// The bounds of every register (one per instruction) computed by the last eval.
+  std::span<const Interval> registers();
+  /// Writes into `out` the last evaluated tape specialised to the last box (see
+  /// specialize.hpp): a tape that gives the same values everywhere in that box. Returns false,
+  /// leaving `out` untouched, when more than `max_ratio` of the instructions would stay.
+  bool specialize(Tape& out, double max_ratio = 1.0);
+
+  /// The tape given to the constructor (precondition: there is one).
   const Tape& tape() const { return *tape_; }
 
  private:

@@ -24,6 +24,9 @@ struct MeshOptions {
   /// edit provably leaves the mesh closed, manifold and free of self-intersections.
   bool sharp_features = true;
   double feature_angle = 30;
+  /// Evaluate, in each octree box, the field's tape specialised to that box (faster; the mesh
+  /// is the same either way, so turning it off is only for tests and measurements).
+  bool specialize_tapes = true;
   /// Largest memory estimate accepted before refusing, in bytes.
   std::size_t memory_limit = std::size_t(8) << 30;
   /// Called from the calling thread with the fraction done in [0, 1].

@@ -1,0 +1,252 @@
+// SPDX-License-Identifier: MIT
+// Meshing benchmark: time, triangles, error against the exact surface and validity of
+// mesh_shape() on the shapes at 1 and 2 threads, plus field-evaluation throughput of
+// the bearing in meshing conditions (leaf grids with specialised tapes) and with its full tape.
+//
+// Run: bench_mesh --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// Counters of the meshing cases (all from the last mesh of a run; the checks are not timed):
+//   triangles      triangle count
+//   max_error_mm   sphere: max | |v| - 10 | over the vertices; other shapes: max |F(v)| / |∇F(v)|
+//                  (the first-order distance from a vertex to F = 0)
+//   closed, oriented   check_topology(): every edge in two triangles, once in each direction
+//   valid          validate() (exact predicates): closed, manifold, outward, no
+//                  self-intersection, no degenerate face; 1 = yes
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "frep/field.hpp"
+#include "frep/field/specialize.hpp"
+#include "frep/mesh/mesher.hpp"
+#include "frep/mesh/tri_mesh.hpp"
+#include "frep/mesh/validate.hpp"
+#include "frep/model.hpp"
+#include "frep/parts/samples.hpp"
+
+namespace {
+
+using namespace frep;
+
+struct Case {
+  std::string name;
+  std::function<model::Shape()> build;
+  double cell = 0.1;         // mm
+  double sphere_radius = 0;  // > 0: the error is measured radially against this sphere
+};
+
+model::Shape gyroid_in_box() {
+  using namespace model;
+  using namespace model::vars;
+  const Expr g = sin(x) * cos(y) + sin(y) * cos(z) + sin(z) * cos(x);
+  // A sheet 0.8 mm thick (|g| < 0.4 near the surface g = 0) cut to a 20 mm cube.
+  return intersect(implicit(abs(g) - 0.4), box(20, 20, 20));
+}
+
+const std::vector<Case>& cases() {
+  static const std::vector<Case> c = {
+      {"sphere_r10/cell_0.094", [] { return model::sphere(10); }, 0.094, 10.0},
+      {"ball_bearing/cell_0.086", [] { return parts::find_sample("ball_bearing")->build(); },
+       0.086},
+      {"ball_bearing/cell_0.34", [] { return parts::find_sample("ball_bearing")->build(); }, 0.34},
+      {"rotated_cube_20/cell_0.1",
+       [] { return model::rotate(model::box(20, 20, 20), Vec3(1, 2, 3), 40); }, 0.1},
+      {"rivet/cell_0.04", [] { return parts::find_sample("rivet")->build(); }, 0.04},
+      {"gyroid_in_box_20/cell_0.1", gyroid_in_box, 0.1},
+  };
+  return c;
+}
+
+// The figures of one mesh that are expensive to get, computed once per case and option set.
+struct Quality {
+  double max_error = 0;
+  bool closed = false, oriented = false, valid = false;
+};
+
+Quality measure(const Case& c, const model::Shape& shape, const mesh::TriMesh& m) {
+  Quality q;
+  const mesh::TopologyReport t = mesh::check_topology(m);
+  q.closed = t.closed();
+  q.oriented = t.oriented();
+  q.valid = mesh::validate(m).valid();
+  if (c.sphere_radius > 0) {
+    for (const Vec3& v : m.vertices) q.max_error = std::max(q.max_error, std::abs(v.norm() - 10));
+  } else {
+    const auto tape = field::compile(shape);
+    field::GradientEvaluator ge(tape);
+    field::PointEvaluator pe(tape);
+    for (const Vec3& v : m.vertices) {
+      const field::ValueGradient r = ge.eval(v);
+      if (r.value == 0) continue;  // on the surface
+      Vec3 g = r.gradient;
+      if (!(g.norm() > 0)) {
+        // At a tie of a min / max the gradient of the chosen branch can be zero (a constant):
+        // central differences instead.
+        const double d = 1e-6;
+        for (int a = 0; a < 3; ++a) {
+          Vec3 p = v, n = v;
+          p[a] += d;
+          n[a] -= d;
+          g[a] = (pe.eval(p) - pe.eval(n)) / (2 * d);
+        }
+      }
+      q.max_error = std::max(q.max_error, std::abs(r.value) / g.norm());
+    }
+  }
+  return q;
+}
+
+void mesh_case(benchmark::State& state, const Case& c, int threads, bool sharp) {
+  const model::Shape shape = c.build();
+  mesh::MeshOptions options;
+  options.resolution = c.cell;
+  options.threads = threads;
+  options.sharp_features = sharp;
+  mesh::TriMesh m;
+  for (auto _ : state) {
+    m = mesh::mesh_shape(shape, options);
+    benchmark::DoNotOptimize(m.triangles.data());
+  }
+  // Validity and error depend only on the mesh, which is the same at every thread count.
+  static std::map<std::string, Quality> known;
+  const std::string key = c.name + (sharp ? "/sharp" : "");
+  if (!known.count(key)) known[key] = measure(c, shape, m);
+  const Quality& q = known[key];
+  state.counters["triangles"] = double(m.triangles.size());
+  state.counters["max_error_mm"] = q.max_error;
+  state.counters["closed"] = q.closed;
+  state.counters["oriented"] = q.oriented;
+  state.counters["valid"] = q.valid;
+}
+
+// ---- field evaluation in meshing conditions ------------------------------------------------
+
+// The mesher's octree walk, done with the public API: boxes of 2^k cells of `cell` mm that the
+// interval evaluator cannot prove empty or full are split down to leaves of 8 cells, each box
+// evaluating the tape specialised to its parent. Returns the leaves with their tapes.
+struct Leaf {
+  Vec3 lo;
+  std::shared_ptr<field::Tape> tape;
+};
+
+std::vector<Leaf> bearing_leaves(double cell, std::shared_ptr<const field::Tape>& full) {
+  full = field::compile(parts::find_sample("ball_bearing")->build());
+  const Box3 region = full->bounds.expanded(2 * cell);
+  int size = 8;
+  while (size * cell < region.size().maxCoeff()) size *= 2;
+  field::IntervalEvaluator ie;
+  std::vector<Leaf> leaves;
+  std::function<void(const Vec3&, int, const field::Tape&)> walk = [&](const Vec3& lo, int n,
+                                                                       const field::Tape& t) {
+    const field::Interval r = ie.eval(t, Box3{lo, lo + Vec3::Constant(n * cell)});
+    if (r.lo > 0 || r.hi < 0) return;
+    auto s = std::make_shared<field::Tape>();
+    ie.specialize(*s);
+    if (n == 8) {
+      leaves.push_back({lo, s});
+      return;
+    }
+    for (int o = 0; o < 8; ++o) {
+      walk(lo + Vec3(o & 1, (o >> 1) & 1, (o >> 2) & 1) * (n / 2 * cell), n / 2, *s);
+    }
+  };
+  walk(region.lo, size, *full);
+  return leaves;
+}
+
+// Fills the 9 x 9 x 9 grid points of a leaf, row by row as the mesher does.
+void leaf_grid(const Vec3& lo, double cell, double* x, double* y, double* z) {
+  double row[9];
+  for (int i = 0; i < 9; ++i) row[i] = lo.x() + i * cell;
+  std::size_t p = 0;
+  for (int k = 0; k < 9; ++k)
+    for (int j = 0; j < 9; ++j, p += 9) {
+      std::copy(row, row + 9, x + p);
+      std::fill_n(y + p, 9, lo.y() + j * cell);
+      std::fill_n(z + p, 9, lo.z() + k * cell);
+    }
+}
+
+// Items = leaf grid points: filling a leaf's 729 coordinates, then BatchEvaluator::set_tape
+// (its specialised tape) and eval over them, for every leaf of the bearing at cell 0.086.
+void field_bearing_leaf_grids(benchmark::State& state) {
+  const double cell = 0.086;
+  std::shared_ptr<const field::Tape> full;
+  const std::vector<Leaf> leaves = bearing_leaves(cell, full);
+  std::vector<double> x(729), y(729), z(729), out(729);
+  field::BatchEvaluator be;
+  double instructions = 0;
+  for (const Leaf& l : leaves) instructions += double(l.tape->size());
+  for (auto _ : state) {
+    for (const Leaf& l : leaves) {
+      leaf_grid(l.lo, cell, x.data(), y.data(), z.data());
+      be.eval(*l.tape, x, y, z, out);
+      benchmark::DoNotOptimize(out.data());
+    }
+  }
+  state.SetItemsProcessed(std::int64_t(state.iterations() * leaves.size() * 729));
+  state.counters["leaves"] = double(leaves.size());
+  state.counters["mean_tape"] = instructions / double(leaves.size());
+  state.counters["full_tape"] = double(full->size());
+}
+
+// The same points (every 8th leaf) with the bearing's full tape, for comparison.
+void field_bearing_full_tape(benchmark::State& state) {
+  const double cell = 0.086;
+  std::shared_ptr<const field::Tape> full;
+  const std::vector<Leaf> leaves = bearing_leaves(cell, full);
+  std::vector<double> x(729), y(729), z(729), out(729);
+  field::BatchEvaluator be(full);
+  std::size_t points = 0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < leaves.size(); i += 8) {
+      leaf_grid(leaves[i].lo, cell, x.data(), y.data(), z.data());
+      be.eval(x, y, z, out);
+      benchmark::DoNotOptimize(out.data());
+      points += 729;
+    }
+  }
+  state.SetItemsProcessed(std::int64_t(points));
+  state.counters["tape"] = double(full->size());
+}
+
+// The octree walk itself: interval evaluation and specialisation of every box visited.
+void field_bearing_octree_walk(benchmark::State& state) {
+  std::size_t leaves = 0;
+  for (auto _ : state) {
+    std::shared_ptr<const field::Tape> full;
+    leaves = bearing_leaves(0.086, full).size();
+  }
+  state.counters["leaves"] = double(leaves);
+}
+
+int register_all() {
+  for (const Case& c : cases()) {
+    for (int threads : {1, 2}) {
+      benchmark::RegisterBenchmark(
+          ("mesh/" + c.name + "/threads:" + std::to_string(threads)).c_str(), mesh_case, c, threads,
+          false)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime()
+          ->MeasureProcessCPUTime();
+    }
+  }
+  benchmark::RegisterBenchmark("field/bearing_leaf_grids", field_bearing_leaf_grids)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("field/bearing_full_tape", field_bearing_full_tape)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("field/bearing_octree_walk", field_bearing_octree_walk)
+      ->Unit(benchmark::kMillisecond);
+  return 0;
+}
+
+const int registered = register_all();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: MIT
+// The helpers the `frep` subcommands share: option values, number formatting, progress.
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "commands.hpp"
+
+namespace frep::cli {
+
+double parse_resolution(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v) || v <= 0) {
+    throw UsageError{"--resolution '" + text + "' is not valid; valid: a length in mm > 0"};
+  }
+  return v;
+}
+
+int parse_threads(const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno != 0 || v < 1 || v > 1024) {
+    throw UsageError{"--threads '" + text + "' is not valid; valid: an integer from 1 to 1024"};
+  }
+  return int(v);
+}
+
+double parse_density(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v) || v <= 0) {
+    throw UsageError{"--density '" + text + "' is not valid; valid: a density in kg/m3 > 0"};
+  }
+  return v;
+}
+
+std::string format_g(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v == 0 ? 0.0 : v);
+  return buf;
+}
+
+std::string vec_text(const Vec3& v, double scale) {
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, wrongly) on chains of "[" + ... + "]".
+  std::string out(1, '[');
+  for (int i = 0; i < 3; ++i) {
+    if (i > 0) out += ' ';
+    out += format_g(std::abs(v[i]) < 1e-9 * scale ? 0.0 : v[i]);
+  }
+  out += ']';
+  return out;
+}
+
+std::string box_text(const Box3& b) {
+  if (b.is_empty()) return "[]";
+  // Rounding noise around 0 (1e-16 beside a 15 mm part) reads as 0.
+  const double scale = std::max(b.lo.cwiseAbs().maxCoeff(), b.hi.cwiseAbs().maxCoeff());
+  std::string out = vec_text(b.lo, scale);
+  out += "..";
+  out += vec_text(b.hi, scale);
+  return out;
+}
+
+void Progress::operator()(double f) {
+  if (!enabled_) return;
+  const int percent = int(f * 100);
+  if (terminal_) {
+    if (percent == last_) return;
+    std::fprintf(stderr, "\rfrep: meshing %3d%%", percent);
+  } else {
+    if (percent / 10 == last_ / 10) return;
+    std::fprintf(stderr, "frep: meshing %d%%\n", percent / 10 * 10);
+  }
+  std::fflush(stderr);
+  last_ = percent;
+}
+
+void Progress::finish() {
+  if (enabled_ && terminal_ && last_ >= 0) std::fputs("\r\033[K", stderr);
+}
+
+}  // namespace frep::cli

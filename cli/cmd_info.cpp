@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: MIT
+// `frep info <model>`: meshes a model and reports its measures, validity and mass properties,
+// as text or as one JSON object.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "commands.hpp"
+#include "frep/error.hpp"
+#include "frep/mesh/mass_properties.hpp"
+#include "frep/mesh/mesher.hpp"
+#include "frep/mesh/validate.hpp"
+
+namespace frep::cli {
+
+namespace {
+
+constexpr const char* kInfoHelp =
+    "usage: frep info <model> [-p name=value]... [--resolution MM] [--threads N]\n"
+    "                 [--density KG_M3] [--json] [--progress]\n"
+    "\n"
+    "Meshes <model> (a built-in sample name, see 'frep samples') and prints its volume, area,\n"
+    "bounding box, centroid and triangle count, whether the mesh is closed, manifold,\n"
+    "outward-oriented and free of self-intersections, and, when a density is known (from the\n"
+    "model's material or --density), its mass and inertia tensor. Lengths are in mm, masses in\n"
+    "kg, inertia in kg*mm^2 (about the centroid, model axes).\n"
+    "\n"
+    "options:\n"
+    "  -p, --param NAME=VALUE  set a model parameter (repeatable)\n"
+    "  --resolution MM         grid cell size in mm, > 0 (default: 1/100 of the model's largest\n"
+    "                          side)\n"
+    "  --threads N             worker threads, >= 1 (default: every core)\n"
+    "  --density KG_M3         density in kg/m3, > 0 (overrides the model's material)\n"
+    "  --json                  print one JSON object instead of text\n"
+    "  --progress              show progress on stderr even when it is not a terminal\n"
+    "  -h, --help              show this help\n";
+
+nlohmann::json vec_json(const Vec3& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
+
+nlohmann::json mat_json(const Mat3& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back(vec_json(m.row(i).transpose()));
+  return rows;
+}
+
+const char* yes_no(bool b) {
+  return b ? "yes" : "no";
+}
+
+}  // namespace
+
+int run_info(Args& args) {
+  std::optional<std::string> model;
+  std::vector<std::string> overrides;
+  mesh::MeshOptions options;
+  std::optional<double> density;
+  bool json = false, progress_flag = false;
+  while (!args.done()) {
+    std::string v;
+    if (is_help(args.peek())) {
+      std::fputs(kInfoHelp, stdout);
+      return 0;
+    }
+    if (args.option("--param", v, "-p")) {
+      overrides.push_back(v);
+    } else if (args.option("--resolution", v)) {
+      options.resolution = parse_resolution(v);
+    } else if (args.option("--threads", v)) {
+      options.threads = parse_threads(v);
+    } else if (args.option("--density", v)) {
+      density = parse_density(v);
+    } else if (args.peek() == "--json") {
+      json = true;
+      args.next();
+    } else if (args.peek() == "--progress") {
+      progress_flag = true;
+      args.next();
+    } else if (args.peek().size() > 1 && args.peek()[0] == '-') {
+      unknown_option("info", args.peek());
+    } else if (!model) {
+      model = args.next();
+    } else {
+      throw UsageError{"info takes one model, got '" + *model + "' and '" + args.peek() + "'"};
+    }
+  }
+  if (!model) throw UsageError{"info needs a model; see 'frep info --help'"};
+  const LoadedModel loaded = load_model(*model, overrides);
+  if (!density) density = loaded.density;  // --density wins over the material
+
+  const auto start = std::chrono::steady_clock::now();
+  Progress progress(progress_flag || ::isatty(STDERR_FILENO), ::isatty(STDERR_FILENO));
+  options.cancel = &g_cancel;
+  options.progress = [&](double f) { progress(f); };
+  mesh::TriMesh m;
+  try {
+    m = mesh::mesh_shape(loaded.shape, options);
+  } catch (...) {
+    progress.finish();
+    throw;
+  }
+  progress.finish();
+  const double mesh_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const mesh::MeshValidity valid = mesh::validate(m);
+  const Box3 box = mesh::bounding_box(m);
+  // Mass properties need an enclosed volume; an inside-out or open mesh reports without them.
+  std::optional<mesh::MassProperties> mass;
+  if (mesh::signed_volume(m) > 0) mass = mesh::mass_properties(m, density.value_or(0));
+  const double volume = mass ? mass->volume : mesh::signed_volume(m);
+  const double area = mesh::surface_area(m);
+  const Vec3 centroid = mass ? mass->centroid : box.center();
+
+  if (json) {
+    nlohmann::json j;
+    j["model"] = loaded.name;
+    j["resolution"] = options.resolution > 0 ? nlohmann::json(options.resolution) : nullptr;
+    j["triangles"] = m.triangles.size();
+    j["vertices"] = m.vertices.size();
+    j["volume"] = volume;
+    j["area"] = area;
+    j["bbox_min"] = vec_json(box.lo);
+    j["bbox_max"] = vec_json(box.hi);
+    j["centroid"] = vec_json(centroid);
+    j["closed"] = valid.closed;
+    j["manifold"] = valid.manifold;
+    j["outward_oriented"] = valid.outward_oriented;
+    j["self_intersecting"] = valid.self_intersecting;
+    j["degenerate_faces"] = valid.degenerate_faces;
+    j["valid"] = valid.valid();
+    j["units"] = {{"length", "mm"}, {"mass", "kg"}, {"inertia", "kg*mm^2"}};
+    if (mass && density) {
+      j["density"] = *density;
+      if (!loaded.material.empty()) j["material"] = loaded.material;
+      j["mass"] = mass->mass;
+      j["inertia"] = mat_json(mass->inertia);
+      j["inertia_origin"] = mat_json(mass->inertia_origin);
+      j["principal_moments"] = vec_json(mass->principal_moments);
+    }
+    j["seconds"] = mesh_seconds;
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  const double scale =
+      box.is_empty() ? 1 : std::max(box.lo.cwiseAbs().maxCoeff(), box.hi.cwiseAbs().maxCoeff());
+  std::printf("model      %s\n", loaded.name.c_str());
+  std::printf("triangles  %zu (%zu vertices), meshed in %.2f s\n", m.triangles.size(),
+              m.vertices.size(), mesh_seconds);
+  std::printf("volume     %s mm3\n", format_g(volume).c_str());
+  std::printf("area       %s mm2\n", format_g(area).c_str());
+  std::printf("bbox       %s mm\n", box_text(box).c_str());
+  std::printf("centroid   %s mm\n", vec_text(centroid, scale).c_str());
+  std::printf("closed %s, manifold %s, oriented %s, self-intersecting %s: %s\n",
+              yes_no(valid.closed), yes_no(valid.manifold), yes_no(valid.outward_oriented),
+              yes_no(valid.self_intersecting), valid.summary().c_str());
+  if (mass && density) {
+    std::printf("density    %s kg/m3%s\n", format_g(*density).c_str(),
+                loaded.material.empty() ? "" : (" (" + loaded.material + ")").c_str());
+    std::printf("mass       %s kg\n", format_g(mass->mass).c_str());
+    const double big = mass->inertia.cwiseAbs().maxCoeff();
+    std::printf("inertia    kg*mm2, about the centroid:\n");
+    for (int i = 0; i < 3; ++i) {
+      std::printf("           %s\n", vec_text(mass->inertia.row(i).transpose(), big).c_str());
+    }
+    std::printf("principal  %s kg*mm2\n", vec_text(mass->principal_moments, big).c_str());
+  } else {
+    std::printf("mass       unknown: no material; give --density KG_M3\n");
+  }
+  return 0;
+}
+
+}  // namespace frep::cli

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+// Error-bounded decimation of a closed mesh (for FreeCAD and STEP, where every triangle costs):
+// edge collapses ordered by quadric error, each allowed only while the removed vertices stay
+// within a distance bound of the new surface, so the result stays closed and 2-manifold.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+
+#include "frep/geometry.hpp"
+#include "frep/mesh/tri_mesh.hpp"
+
+namespace frep::mesh {
+
+/// Options of decimate(). Every field has a default.
+struct DecimateOptions {
+  /// Face budget: stop once the mesh has at most this many triangles. 0 = no budget, collapse
+  /// for as long as max_error allows.
+  std::size_t target_triangles = 0;
+  /// Largest distance (mm, > 0) from any vertex of the input to the decimated surface; a
+  /// collapse that would exceed it is refused (one-sided Hausdorff bound, checked on every
+  /// vertex removed so far). Default: 0.01 mm.
+  double max_error = 0.01;
+  /// Largest turn of a triangle's normal in one collapse, degrees in (0, 180): refuses
+  /// collapses that fold or flip triangles.
+  double max_normal_deviation_deg = 45;
+  /// Largest aspect ratio (longest edge over its height, >= 1) a collapse may create, unless
+  /// it improves on the worst ratio around it; 0 = no aspect-ratio constraint.
+  double max_aspect_ratio = 0;
+  /// Optional distance from a point to the true surface (mm, >= 0), e.g. |F| / |∇F| of the
+  /// shape's field. Only measures: DecimateStats::max_surface_error.
+  std::function<double(const Vec3&)> surface_distance = {};
+};
+
+/// What decimate() did, with the errors measured after the fact.
+struct DecimateStats {
+  std::size_t triangles_before = 0, triangles_after = 0;
+  std::size_t vertices_before = 0, vertices_after = 0;
+  /// The budget was met (always true without one).
+  bool reached_target = true;
+  /// Largest distance (mm) from an input vertex to the decimated surface, measured exactly
+  /// (point-to-triangle over a grid of the new triangles). Decimation keeps the positions of
+  /// the vertices it keeps, so the opposite direction, new vertices to the old surface, is 0.
+  double max_error = 0;
+  /// Largest surface_distance at the centroid and edge midpoints of every new triangle (where
+  /// a coarse triangle strays furthest from the true surface); -1 without surface_distance.
+  double max_surface_error = -1;
+};
+
+/// Decimates `mesh` in place by half-edge collapses (quadric error order), keeping it closed
+/// and 2-manifold (collapses obey the link condition) and its orientation. The input must be
+/// a 2-manifold mesh; a closed one stays closed. Throws Error(InvalidParameter) naming the
+/// option out of range, or the first triangle that makes the mesh non-manifold.
+DecimateStats decimate(TriMesh& mesh, const DecimateOptions& options = {});
+
+}  // namespace frep::mesh

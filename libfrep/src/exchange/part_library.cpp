@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: MIT
+// The built-in part registry and the discovery of the user's part files.
+#include "frep/exchange/part_library.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <set>
+
+#include "frep/error.hpp"
+#include "frep/exchange/frep_reader.hpp"
+#include "frep/parts/samples.hpp"
+#include "frep_lexer.hpp"
+#include "suggest.hpp"
+
+namespace frep::exchange {
+namespace {
+
+namespace fs = std::filesystem;
+
+PartRegistry make_builtin() {
+  PartRegistry r;
+  // The samples are parts without parameters until the parts library gives them some.
+  for (const auto& s : parts::samples()) {
+    PartDefinition d;
+    d.name = std::string(s.name);
+    d.description = std::string(s.description);
+    auto* build = s.build;
+    d.build = [build](const std::map<std::string, double>&) { return build(); };
+    r.add(std::move(d));
+  }
+  return r;
+}
+
+std::string first_line(const std::string& s) {
+  return s.substr(0, s.find('\n'));
+}
+
+}  // namespace
+
+std::string PartParameter::range_text() const {
+  return std::string("[").append(format_number(lo)) + ", " + format_number(hi) + "]";
+}
+
+void PartRegistry::add(PartDefinition part) {
+  for (auto& p : parts_)
+    if (p.name == part.name) {
+      p = std::move(part);
+      return;
+    }
+  parts_.push_back(std::move(part));
+}
+
+const PartDefinition* PartRegistry::find(std::string_view name) const {
+  for (const auto& p : parts_)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+const PartRegistry& PartRegistry::builtin() {
+  static const PartRegistry r = make_builtin();
+  return r;
+}
+
+model::Shape build_part(const PartDefinition& part, const std::map<std::string, double>& values) {
+  std::vector<std::string> names;
+  for (const auto& p : part.params) names.push_back(p.name);
+  for (const auto& [name, value] : values) {
+    if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+    throw Error(ErrorCode::InvalidParameter, name,
+                "part " + part.name + " has no parameter '" + name + "'" +
+                    detail::did_you_mean(name, names) + "; valid: " +
+                    (names.empty() ? std::string("none") : detail::join_names(names)));
+  }
+  std::map<std::string, double> full;
+  for (const auto& p : part.params) {
+    const auto it = values.find(p.name);
+    const double v = it != values.end() ? it->second : p.default_value;
+    if (!(v >= p.lo && v <= p.hi))
+      throw_out_of_range("part " + part.name, p.name, v, p.range_text());
+    full[p.name] = v;
+  }
+  return part.build(full);
+}
+
+fs::path user_library_folder() {
+  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg)
+    return fs::path(xdg) / "frep" / "parts";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return fs::path(home) / ".local" / "share" / "frep" / "parts";
+  return {};
+}
+
+std::vector<fs::path> library_path() {
+  std::vector<fs::path> out;
+  if (const char* env = std::getenv("FREP_PATH"); env) {
+    std::string_view rest(env);
+    while (true) {
+      const auto colon = rest.find(':');
+      const std::string_view entry = rest.substr(0, colon);
+      if (!entry.empty()) out.emplace_back(entry);
+      if (colon == std::string_view::npos) break;
+      rest.remove_prefix(colon + 1);
+    }
+  }
+  if (fs::path user = user_library_folder(); !user.empty()) out.push_back(std::move(user));
+  return out;
+}
+
+std::optional<fs::path> find_part_file(std::string_view name,
+                                       const std::vector<fs::path>& folders) {
+  if (!detail::is_identifier(name)) return std::nullopt;
+  for (const auto& dir : folders) {
+    const fs::path p = dir / (std::string(name) + ".frep");
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) return fs::weakly_canonical(p, ec);
+  }
+  return std::nullopt;
+}
+
+std::vector<UserPart> find_user_parts(const std::vector<fs::path>& folders) {
+  std::vector<UserPart> out;
+  std::set<std::string> seen;
+  for (const auto& dir : folders) {
+    std::error_code ec;
+    std::vector<fs::path> files;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+      std::error_code fe;
+      if (it->path().extension() == ".frep" && it->is_regular_file(fe)) files.push_back(it->path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      UserPart part;
+      part.name = f.stem().string();
+      part.file = f;
+      if (!detail::is_identifier(part.name) || !seen.insert(part.name).second) continue;
+      try {
+        ReadOptions options;
+        options.library_path = folders;
+        const FrepFile file = load_frep(f, options);
+        part.description = file.description;
+        part.params = file.params;
+      } catch (const Error& e) {
+        part.error = first_line(e.what());
+      }
+      out.push_back(std::move(part));
+    }
+  }
+  return out;
+}
+
+}  // namespace frep::exchange

@@ -1,0 +1,320 @@
+// SPDX-License-Identifier: MIT
+// The user's part library: `use "file.frep"`, the library path (FREP_PATH and the user folder),
+// `part NAME(...)` for built-in and library parts, and the listing of user parts.
+#include "frep/exchange/part_library.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+
+#include "frep/error.hpp"
+#include "frep/exchange/frep_reader.hpp"
+#include "frep/model.hpp"
+#include "frep/parts/samples.hpp"
+
+namespace frep::exchange {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace frep::model;
+
+// Sets an environment variable for the test's lifetime (nullptr: unset), then restores it.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    if (value) {
+      ::setenv(name, value, 1);
+    } else {
+      ::unsetenv(name);
+    }
+  }
+  ~ScopedEnv() {
+    if (old_) {
+      ::setenv(name_, old_->c_str(), 1);
+    } else {
+      ::unsetenv(name_);
+    }
+  }
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+const char* kBracket =
+    "# An L bracket: a plate and a wall.\n"
+    "param width = 20 in [5, 50]   # mm: bracket width\n"
+    "param height = 10 in [2, 40]  # mm: wall height\n"
+    "let plate = box(width, 10, 2)\n"
+    "let wall = translate(box(width, 2, height), 0, 4, height / 2)\n"
+    "export union(plate, wall) as \"bracket\"\n";
+
+Shape bracket(double width, double height) {
+  return unite(box(width, 10, 2), translate(box(width, 2, height), 0, 4, height / 2));
+}
+
+class PartLibrary : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("frep_parts_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "lib");
+    fs::create_directories(dir_ / "models");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& rel, const std::string& text) const {
+    const fs::path p = dir_ / rel;
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+  }
+  FrepFile load(const std::string& rel, const ReadOptions& o = {}) const {
+    return load_frep(dir_ / rel, o);
+  }
+  std::string failure(const std::string& rel, const ReadOptions& o = {}) const {
+    try {
+      load(rel, o);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << rel << " loaded";
+    return {};
+  }
+  fs::path dir_;
+};
+using part_library = PartLibrary;
+
+TEST_F(part_library, UseImportsAPartFileCallableWithItsParameters) {
+  write("models/bracket.frep", kBracket);
+  write("models/main.frep",
+        "use \"bracket.frep\"\n"
+        "use \"bracket\" as angle\n"
+        "export bracket(width = 30) as \"a\"\n"
+        "export translate(angle(25, 12), 50, 0, 0) as \"b\"\n"
+        "export bracket() as \"c\"\n");
+  const FrepFile f = load("models/main.frep");
+  ASSERT_EQ(f.bodies.size(), 3u);
+  EXPECT_TRUE(equal(f.bodies[0].shape, bracket(30, 10)));
+  EXPECT_TRUE(equal(f.bodies[1].shape.child(0), bracket(25, 12)));
+  EXPECT_TRUE(equal(f.bodies[2].shape, bracket(20, 10)));
+}
+
+TEST_F(part_library, UsePathsAreRelativeToTheUsingFile) {
+  write("models/bracket.frep", kBracket);
+  write("models/main.frep", "use \"bracket.frep\"\nexport bracket(width = 8) as \"a\"\n");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir_ / "lib");  // elsewhere: the file's own folder still finds it
+  const FrepFile f = load_frep(dir_ / "models/main.frep");
+  fs::current_path(cwd);
+  EXPECT_TRUE(equal(f.shape(), bracket(8, 10)));
+}
+
+TEST_F(part_library, UseAndPartSearchTheLibraryPath) {
+  write("lib/bracket.frep", kBracket);
+  write("models/main.frep",
+        "use \"bracket.frep\"\n"
+        "export union(bracket(width = 12), part bracket(width = 14, height = 3)) as \"a\"\n");
+  const std::string lib = (dir_ / "lib").string();
+  const std::string none = (dir_ / "nowhere").string();
+  const std::string path = none + ":" + lib;
+  ScopedEnv env("FREP_PATH", path.c_str());
+  const FrepFile f = load("models/main.frep");
+  EXPECT_TRUE(equal(f.shape(), unite(bracket(12, 10), bracket(14, 3))));
+  // The same through an explicit library path, with FREP_PATH ignored.
+  ReadOptions o;
+  o.library_path = std::vector<fs::path>{dir_ / "lib"};
+  ScopedEnv unset("FREP_PATH", nullptr);
+  EXPECT_TRUE(equal(load("models/main.frep", o).shape(), f.shape()));
+}
+
+TEST_F(part_library, CallArgumentsAreCheckedWhereTheyAreWritten) {
+  write("models/bracket.frep", kBracket);
+  write("models/range.frep", "use \"bracket.frep\"\nexport bracket(width = 200) as \"a\"\n");
+  EXPECT_EQ(failure("models/range.frep"),
+            (dir_ / "models/range.frep").string() +
+                ":2:16: error: bracket: " + (dir_ / "models/bracket.frep").string() +
+                ":2:7: width = 200 is out of range; valid: [5, 50]\n"
+                "export bracket(width = 200) as \"a\"\n"
+                "               ^");
+  write("models/name.frep", "use \"bracket.frep\"\nexport bracket(widht = 20) as \"a\"\n");
+  const std::string msg = failure("models/name.frep");
+  EXPECT_NE(msg.find("name.frep:2:16: error: bracket: "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("has no parameter 'widht' (did you mean 'width'?); valid: width, height"),
+            std::string::npos)
+      << msg;
+  write("models/many.frep", "use \"bracket.frep\"\nexport bracket(1, 2, 3) as \"a\"\n");
+  EXPECT_NE(failure("models/many.frep").find("bracket takes at most 2 arguments (width, height)"),
+            std::string::npos);
+}
+
+TEST_F(part_library, ErrorsInsideAPartFileAreLocatedThere) {
+  write("models/broken.frep", "param w = 2\nexport sphere(-w) as \"b\"\n");
+  write("models/main.frep", "use \"broken.frep\"\nexport broken() as \"a\"\n");
+  const std::string msg = failure("models/main.frep");
+  const std::string broken = (dir_ / "models/broken.frep").string();
+  EXPECT_EQ(msg.rfind(broken + ":2:15: error: sphere: r = -2 is out of range; valid: r > 0\n", 0),
+            0u)
+      << msg;
+  EXPECT_NE(msg.find("\n" + (dir_ / "models/main.frep").string() +
+                     ":2:8: note: in the call of 'broken' here"),
+            std::string::npos)
+      << msg;
+  write("models/syntax.frep", "export sphere(1 as \"b\"\n");
+  write("models/main2.frep", "use \"syntax.frep\"\nexport syntax() as \"a\"\n");
+  const std::string msg2 = failure("models/main2.frep");
+  EXPECT_NE(msg2.find("syntax.frep:1:17: error: expected ',' or ')'"), std::string::npos) << msg2;
+  EXPECT_NE(msg2.find("main2.frep:1:5: note: used here"), std::string::npos) << msg2;
+}
+
+TEST_F(part_library, CyclesMissingFilesAndClashesAreErrors) {
+  write("models/a.frep", "use \"b.frep\"\nparam n = 1\nexport b() as \"a\"\n");
+  write("models/b.frep", "use \"a.frep\"\nexport a() as \"b\"\n");
+  EXPECT_NE(failure("models/a.frep").find("part 'a' calls itself (through a.frep)"),
+            std::string::npos);
+  write("models/self.frep", "use \"self.frep\"\nexport self() as \"s\"\n");
+  EXPECT_NE(failure("models/self.frep").find("calls itself"), std::string::npos);
+  write("models/missing.frep", "use \"nope.frep\"\nexport sphere(1) as \"s\"\n");
+  const std::string msg = failure("models/missing.frep");
+  EXPECT_NE(msg.find("missing.frep:1:5: error: cannot find 'nope.frep'; looked in: " +
+                     (dir_ / "models").string()),
+            std::string::npos)
+      << msg;
+  write("models/sphere.frep", "export sphere(1) as \"s\"\n");
+  write("models/clash.frep", "use \"sphere.frep\"\nexport sphere(1) as \"s\"\n");
+  EXPECT_NE(failure("models/clash.frep")
+                .find("'sphere' is a built-in function; give the part another name: use "
+                      "\"sphere.frep\" as my_sphere"),
+            std::string::npos);
+  // Text from an untrusted source may not read files at all.
+  ReadOptions closed;
+  closed.allow_files = false;
+  try {
+    parse_frep("use \"x.frep\"\nexport sphere(1) as \"s\"", "t.frep", closed);
+    FAIL() << "use was allowed";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "t.frep:1:5");
+  }
+}
+
+TEST_F(part_library, LibraryPathComesFromFrepPathThenTheUserFolder) {
+  {
+    ScopedEnv path("FREP_PATH", "/a/parts::/b/parts:");
+    ScopedEnv xdg("XDG_DATA_HOME", "/data");
+    const auto p = library_path();
+    ASSERT_EQ(p.size(), 3u);
+    EXPECT_EQ(p[0], fs::path("/a/parts"));
+    EXPECT_EQ(p[1], fs::path("/b/parts"));
+    EXPECT_EQ(p[2], fs::path("/data/frep/parts"));
+  }
+  {
+    ScopedEnv path("FREP_PATH", nullptr);
+    ScopedEnv xdg("XDG_DATA_HOME", nullptr);
+    ScopedEnv home("HOME", "/home/someone");
+    EXPECT_EQ(user_library_folder(), fs::path("/home/someone/.local/share/frep/parts"));
+    EXPECT_EQ(library_path(), std::vector<fs::path>{user_library_folder()});
+  }
+}
+
+TEST_F(part_library, FindUserPartsListsEveryPartFileWithItsParameters) {
+  write("lib/bracket.frep", kBracket);
+  write("lib/broken.frep", "export sphere( as \"b\"\n");
+  write("lib/notes.txt", "not a part");
+  write("models/bracket.frep", "export sphere(1) as \"shadowed\"\n");
+  write("models/knob.frep", "# A knob.\nparam r = 3 # mm\nexport sphere(r) as \"k\"\n");
+  const auto parts = find_user_parts({dir_ / "lib", dir_ / "missing", dir_ / "models"});
+  ASSERT_EQ(parts.size(), 3u);
+  EXPECT_EQ(parts[0].name, "bracket");
+  EXPECT_EQ(parts[0].file, dir_ / "lib/bracket.frep");  // the first folder wins
+  EXPECT_EQ(parts[0].description, "An L bracket: a plate and a wall.");
+  ASSERT_EQ(parts[0].params.size(), 2u);
+  EXPECT_EQ(parts[0].params[0].name, "width");
+  EXPECT_EQ(parts[0].params[0].default_value, 20);
+  EXPECT_EQ(parts[0].params[0].lo, 5);
+  EXPECT_EQ(parts[0].params[0].hi, 50);
+  EXPECT_EQ(parts[0].params[0].unit, "mm");
+  EXPECT_EQ(parts[0].params[0].doc, "bracket width");
+  EXPECT_EQ(parts[1].name, "broken");
+  EXPECT_NE(parts[1].error.find("broken.frep:1:16: error: expected a value"), std::string::npos)
+      << parts[1].error;
+  EXPECT_EQ(parts[2].name, "knob");
+  EXPECT_EQ(parts[2].params[0].unit, "mm");
+  EXPECT_EQ(find_part_file("knob", {dir_ / "lib", dir_ / "models"}),
+            fs::weakly_canonical(dir_ / "models/knob.frep"));
+  EXPECT_FALSE(find_part_file("nope", {dir_ / "lib"}).has_value());
+  EXPECT_FALSE(find_part_file("../lib/bracket", {dir_ / "models"}).has_value());
+}
+
+TEST(PartRegistry, BuiltinHoldsTheSamplesAndBuildPartChecksRanges) {
+  const PartRegistry& reg = PartRegistry::builtin();
+  for (const auto& s : parts::samples()) {
+    const PartDefinition* d = reg.find(s.name);
+    ASSERT_NE(d, nullptr) << s.name;
+    EXPECT_EQ(d->description, s.description);
+    EXPECT_TRUE(equal(build_part(*d, {}), s.build()));
+  }
+  EXPECT_EQ(reg.find("nope"), nullptr);
+  PartDefinition peg{"peg",
+                     "a peg",
+                     {{"d", 4, 4, 1, 10, "mm", "diameter", {}}},
+                     [](const std::map<std::string, double>& v) { return sphere(v.at("d")); }};
+  EXPECT_TRUE(equal(build_part(peg, {{"d", 6}}), sphere(6)));
+  EXPECT_TRUE(equal(build_part(peg, {}), sphere(4)));
+  try {
+    build_part(peg, {{"d", 11}});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "d");
+    EXPECT_STREQ(e.what(), "part peg: d = 11 is out of range; valid: [1, 10]");
+  }
+  try {
+    build_part(peg, {{"dia", 5}});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "part peg has no parameter 'dia' (did you mean 'd'?); valid: d");
+  }
+  // A registry replaces a part of the same name.
+  PartRegistry r;
+  r.add(peg);
+  peg.description = "another";
+  r.add(peg);
+  EXPECT_EQ(r.parts().size(), 1u);
+  EXPECT_EQ(r.find("peg")->description, "another");
+}
+
+TEST(PartRegistry, PartCallArgumentsAreCheckedAtTheCall) {
+  PartRegistry reg;
+  reg.add({"peg",
+           "a peg",
+           {{"d", 4, 4, 1, 10, "mm", "diameter", {}}},
+           [](const std::map<std::string, double>& v) { return sphere(v.at("d")); }});
+  ReadOptions o;
+  o.parts = &reg;
+  try {
+    parse_frep("export part peg(d = 20) as \"p\"", "t.frep", o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "t.frep:1:17");
+    EXPECT_EQ(std::string(e.what()),
+              "t.frep:1:17: error: part peg: d = 20 is out of range; valid: [1, 10]\n"
+              "export part peg(d = 20) as \"p\"\n"
+              "                ^");
+  }
+  try {
+    parse_frep("export peg(d = 2) as \"p\"", "t.frep", o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'peg' is a library part; call it as: part peg(...)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace frep::exchange
