@@ -377,6 +377,20 @@ TEST(mesh_shape, bad_options_throw) {
   EXPECT_THROW(mesh_shape(model::sphere(1), o), Error);
 }
 
+// Solids that touch fuse: where the shaft's top face meets the head's base, F = min(0, 0) = 0
+// lands exactly on grid points at these resolutions; one shell (Euler 2), not two (Euler 4).
+TEST(mesh_shape, touching_solids_fuse_into_one_shell) {
+  using namespace frep::model;
+  const Shape rivet = unite(cylinder(2, 12), translate(truncated_cone(4, 2, 3), 0, 0, 12));
+  for (double h : {0.25, 0.2, 0.1}) {
+    MeshOptions o = at(h, 1);
+    o.sharp_features = false;
+    const TriMesh m = mesh_shape(rivet, o);
+    expect_valid_solid(m);
+    EXPECT_EQ(euler_characteristic(m), 2) << "h=" << h;
+  }
+}
+
 TEST(mesh_shape, default_resolution_is_a_hundredth) {
   // Bounds 20 mm: cells of 0.2 mm give about 4πr²/h² · 1.5 surface cells' worth of triangles.
   const TriMesh m = mesh_shape(model::sphere(10));

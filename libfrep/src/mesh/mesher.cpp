@@ -3,7 +3,7 @@
 //
 // Why this method: every cube is split into the same six tetrahedra around its main diagonal
 // (the Kuhn split), so the faces of neighbouring cubes are split alike. With one sign per grid
-// point (inside iff F < 0 and the point is not on the grid's outer layer) the zero set of the
+// point (inside iff F <= 0 and the point is not on the grid's outer layer) the zero set of the
 // piecewise-linear interpolant is a closed 2-manifold, and marching tetrahedra reproduces its
 // topology exactly: each crossing edge is one vertex, each tetrahedron one triangle or quad.
 // Vertices are then moved along their edge onto the real surface, which changes no topology.
@@ -318,7 +318,9 @@ class Worker {
     for (int k = 0; k < m2; ++k) {
       for (int j = 0; j < m1; ++j) {
         for (int i = 0; i < m0; ++i, ++p) {
-          const bool in = values_[p] < 0 && !g.on_boundary(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k);
+          // F = 0 counts as inside: solids that touch (a head standing on a shaft, F = min(0, 0)
+          // on the shared face) then fuse instead of leaving a crack between two shells.
+          const bool in = values_[p] <= 0 && !g.on_boundary(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k);
           inside_[p] = in ? 1 : 0;
           any_inside |= inside_[p];
         }
@@ -685,8 +687,11 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   if (options.threads < 0) {
     throw_out_of_range("mesh_shape", "threads", options.threads, "threads >= 0 (0 = all cores)");
   }
+  // Never backwards: items finish out of order, and the phases' estimates overlap.
+  double reported = 0;
   const auto report = [&](double f) {
-    if (options.progress) options.progress(std::clamp(f, 0.0, 1.0));
+    reported = std::max(reported, std::clamp(f, 0.0, 1.0));
+    if (options.progress) options.progress(reported);
   };
   report(0.0);
 
