@@ -4,6 +4,8 @@
 // the bearing in meshing conditions (leaf grids with specialised tapes) and with its full tape.
 //
 // Run: bench_mesh --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// mesh/...: mesh_shape() with sharp_features = false (the polygonisation itself); mesh_sharp/...:
+// with the default options, which add the sharp-feature recovery pass.
 // Counters of the meshing cases (all from the last mesh of a run; the checks are not timed):
 //   triangles      triangle count
 //   max_error_mm   sphere: max | |v| - 10 | over the vertices; other shapes: max |F(v)| / |∇F(v)|
@@ -38,6 +40,7 @@ struct Case {
   std::function<model::Shape()> build;
   double cell = 0.1;         // mm
   double sphere_radius = 0;  // > 0: the error is measured radially against this sphere
+  bool sharp_too = false;    // also run with MeshOptions::sharp_features (the default) on
 };
 
 model::Shape gyroid_in_box() {
@@ -50,12 +53,12 @@ model::Shape gyroid_in_box() {
 
 const std::vector<Case>& cases() {
   static const std::vector<Case> c = {
-      {"sphere_r10/cell_0.094", [] { return model::sphere(10); }, 0.094, 10.0},
-      {"ball_bearing/cell_0.086", [] { return parts::find_sample("ball_bearing")->build(); },
-       0.086},
+      {"sphere_r10/cell_0.094", [] { return model::sphere(10); }, 0.094, 10.0, true},
+      {"ball_bearing/cell_0.086", [] { return parts::find_sample("ball_bearing")->build(); }, 0.086,
+       0, true},
       {"ball_bearing/cell_0.34", [] { return parts::find_sample("ball_bearing")->build(); }, 0.34},
       {"rotated_cube_20/cell_0.1",
-       [] { return model::rotate(model::box(20, 20, 20), Vec3(1, 2, 3), 40); }, 0.1},
+       [] { return model::rotate(model::box(20, 20, 20), Vec3(1, 2, 3), 40); }, 0.1, 0, true},
       {"rivet/cell_0.04", [] { return parts::find_sample("rivet")->build(); }, 0.04},
       {"gyroid_in_box_20/cell_0.1", gyroid_in_box, 0.1},
   };
@@ -227,13 +230,16 @@ void field_bearing_octree_walk(benchmark::State& state) {
 
 int register_all() {
   for (const Case& c : cases()) {
-    for (int threads : {1, 2}) {
-      benchmark::RegisterBenchmark(
-          ("mesh/" + c.name + "/threads:" + std::to_string(threads)).c_str(), mesh_case, c, threads,
-          false)
-          ->Unit(benchmark::kMillisecond)
-          ->UseRealTime()
-          ->MeasureProcessCPUTime();
+    for (bool sharp : {false, true}) {
+      if (sharp && !c.sharp_too) continue;
+      for (int threads : {1, 2}) {
+        const std::string name = std::string(sharp ? "mesh_sharp/" : "mesh/") + c.name +
+                                 "/threads:" + std::to_string(threads);
+        benchmark::RegisterBenchmark(name.c_str(), mesh_case, c, threads, sharp)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime()
+            ->MeasureProcessCPUTime();
+      }
     }
   }
   benchmark::RegisterBenchmark("field/bearing_leaf_grids", field_bearing_leaf_grids)

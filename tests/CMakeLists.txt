@@ -24,6 +24,7 @@ frep_add_test_binary(frep_field_tests
   field/conformance_test.cpp
   field/interval_eval_test.cpp
   field/specialize_test.cpp
+  field/batch_eval_test.cpp
   field/gradient_eval_test.cpp
   field/paper_equations_test.cpp
   field/blends_test.cpp

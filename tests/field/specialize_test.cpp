@@ -178,6 +178,27 @@ TEST(Specializer, AbsOfOneSignBecomesTheOperandOrItsNegation) {
   }
 }
 
+TEST(Specializer, SqrtOfSquareIsAbsWhereItIsRewritten) {
+  // The rewrite sqrt(x²) -> |x| relies on binary rounding to nearest: check it over the range
+  // the header promises (|x| in [1e-150, 1e150]) at a million random doubles.
+  Random rng;
+  int bad = 0;
+  for (int i = 0; i < 1000000 && bad < 3; ++i) {
+    const double x = (rng.integer(0, 1) ? -1 : 1) * rng.log_uniform(1e-150, 1e150);
+    if (std::sqrt(x * x) != std::abs(x)) {
+      ++bad;
+      ADD_FAILURE() << "sqrt(x²) != |x| at x = " << x;
+    }
+  }
+  // And the specialised tape of a cylinder's exterior term really uses it.
+  using namespace model::vars;
+  const auto tape = field::compile(implicit(sqrt(square(max(x - 1, 0.0)) + square(max(y, 0.0)))));
+  const auto s = field::specialize(*tape, Box3{Vec3(0, -3, -1), Vec3(3, -1, 1)});  // y < 0
+  EXPECT_FALSE(has_op(*s, field::Op::Sqrt)) << s->dump();
+  Random r2;
+  compare_in_box(*tape, *s, Box3{Vec3(0, -3, -1), Vec3(3, -1, 1)}, r2, "sqrt(square)");
+}
+
 TEST(Specializer, DeclinesWhenTooLittleWouldGo) {
   const auto tape = field::compile(sphere(2));
   field::IntervalEvaluator ie;

@@ -9,6 +9,7 @@
 #include "frep/field/batch_eval.hpp"
 
 #include <algorithm>
+#include <bit>
 
 #include "scalar_ops.hpp"
 
@@ -51,6 +52,53 @@ FREP_INLINE double f(double a, double b) {
 template <Op op>
 FREP_INLINE void unary(double* __restrict o, const double* __restrict a, std::size_t n) {
   for (std::size_t j = 0; j < n; ++j) o[j] = f<op>(a[j], 0.0);
+}
+
+// Library functions (sin, exp, atan2, ...) take tens of cycles and do not vectorise, but over a
+// grid their arguments often repeat: sin(x) takes one value per grid column, a folded array's
+// rotation angle one or two per leaf. A unary call first looks its argument up (bit for bit) in
+// a small direct-mapped cache of this block's results, so each distinct argument costs one call;
+// the result is the same number either way.
+template <Op op>
+FREP_INLINE void library_unary(double* __restrict o, const double* __restrict a, std::size_t n) {
+  constexpr int kBits = 5;
+  std::uint64_t keys[1 << kBits];
+  double values[1 << kBits];
+  // Every slot starts as a true entry, for the argument 0.
+  const double at_zero = f<op>(0.0, 0.0);
+  for (int i = 0; i < (1 << kBits); ++i) keys[i] = 0, values[i] = at_zero;
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto k = std::bit_cast<std::uint64_t>(a[j]);
+    const std::size_t slot = ((k ^ (k >> 31)) * 0x9E3779B97F4A7C15ULL) >> (64 - kBits);
+    if (keys[slot] != k) {
+      keys[slot] = k;
+      values[slot] = f<op>(a[j], 0.0);
+    }
+    o[j] = values[slot];
+  }
+}
+
+// Binary library calls reuse the previous lane's result when both arguments repeat.
+template <Op op>
+FREP_INLINE void library_binary(const Step& s, double* __restrict o, const double* a,
+                                const double* b, std::size_t n) {
+  // A scalar operand reads a one-element run: the same stride-0 access as a register.
+  std::size_t da = 1, db = 1;
+  const double c = s.imm;
+  if (s.form == kScalarA) a = &c, da = 0;
+  if (s.form == kScalarB) b = &c, db = 0;
+  std::uint64_t last_a = 0, last_b = 0;
+  double r = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double u = a[j * da], v = b[j * db];
+    const auto ka = std::bit_cast<std::uint64_t>(u), kb = std::bit_cast<std::uint64_t>(v);
+    if (j == 0 || ka != last_a || kb != last_b) {
+      r = f<op>(u, v);
+      last_a = ka;
+      last_b = kb;
+    }
+    o[j] = r;
+  }
 }
 
 template <Op op>
@@ -179,12 +227,13 @@ void BatchEvaluator::set_tape(const Tape& tape) {
   register_count_ = registers;
   if (regs_.size() < std::size_t(registers) * kBlock) regs_.resize(std::size_t(registers) * kBlock);
   slots_.resize(kInputs + registers);
-  for (std::uint32_t r = 0; r < registers; ++r) slots_[kInputs + r] = regs_.data() + r * kBlock;
 }
 
 void BatchEvaluator::eval(std::span<const double> x, std::span<const double> y,
                           std::span<const double> z, std::span<double> out) {
   const std::size_t n = out.size();
+  // Set here rather than by set_tape(), so a copied evaluator points into its own registers.
+  for (std::size_t r = 0; r < register_count_; ++r) slots_[kInputs + r] = regs_.data() + r * kBlock;
   for (std::size_t i = 0; i < n; i += kBlock) {
     const std::size_t m = std::min(kBlock, n - i);
     run_block(x.data() + i, y.data() + i, z.data() + i, out.data() + i, m);
@@ -234,28 +283,28 @@ void BatchEvaluator::run_block(const double* x, const double* y, const double* z
         unary<Op::Square>(o, a, n);
         break;
       case Op::Sin:
-        unary<Op::Sin>(o, a, n);
+        library_unary<Op::Sin>(o, a, n);
         break;
       case Op::Cos:
-        unary<Op::Cos>(o, a, n);
+        library_unary<Op::Cos>(o, a, n);
         break;
       case Op::Tan:
-        unary<Op::Tan>(o, a, n);
+        library_unary<Op::Tan>(o, a, n);
         break;
       case Op::Asin:
-        unary<Op::Asin>(o, a, n);
+        library_unary<Op::Asin>(o, a, n);
         break;
       case Op::Acos:
-        unary<Op::Acos>(o, a, n);
+        library_unary<Op::Acos>(o, a, n);
         break;
       case Op::Atan:
-        unary<Op::Atan>(o, a, n);
+        library_unary<Op::Atan>(o, a, n);
         break;
       case Op::Exp:
-        unary<Op::Exp>(o, a, n);
+        library_unary<Op::Exp>(o, a, n);
         break;
       case Op::Log:
-        unary<Op::Log>(o, a, n);
+        library_unary<Op::Log>(o, a, n);
         break;
       case Op::Floor:
         unary<Op::Floor>(o, a, n);
@@ -282,7 +331,7 @@ void BatchEvaluator::run_block(const double* x, const double* y, const double* z
         binary<Op::Div>(s, o, a, b, n);
         break;
       case Op::Pow:
-        binary<Op::Pow>(s, o, a, b, n);
+        library_binary<Op::Pow>(s, o, a, b, n);
         break;
       case Op::Min:
         binary<Op::Min>(s, o, a, b, n);
@@ -291,7 +340,7 @@ void BatchEvaluator::run_block(const double* x, const double* y, const double* z
         binary<Op::Max>(s, o, a, b, n);
         break;
       case Op::Atan2:
-        binary<Op::Atan2>(s, o, a, b, n);
+        library_binary<Op::Atan2>(s, o, a, b, n);
         break;
       case Op::Mod:
         binary<Op::Mod>(s, o, a, b, n);
