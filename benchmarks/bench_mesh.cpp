@@ -54,6 +54,10 @@ model::Shape gyroid_in_box() {
 const std::vector<Case>& cases() {
   static const std::vector<Case> c = {
       {"sphere_r10/cell_0.094", [] { return model::sphere(10); }, 0.094, 10.0, true},
+      // Twice the cell size: the cost of halving it (about 4x when it follows the surface).
+      {"sphere_r10/cell_0.188", [] { return model::sphere(10); }, 0.188, 10.0},
+      {"ball_bearing/cell_0.172", [] { return parts::find_sample("ball_bearing")->build(); },
+       0.172},
       {"ball_bearing/cell_0.086", [] { return parts::find_sample("ball_bearing")->build(); }, 0.086,
        0, true},
       {"ball_bearing/cell_0.34", [] { return parts::find_sample("ball_bearing")->build(); }, 0.34},

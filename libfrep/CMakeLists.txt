@@ -35,8 +35,10 @@ add_library(frep_field STATIC
   src/field/bounds.cpp
 )
 target_link_libraries(frep_field PUBLIC frep_model PRIVATE Boost::boost)
-# errno is never read; without it sqrt can be vectorised (the values are the same).
-set_source_files_properties(src/field/batch_eval.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# errno is never read; without it sqrt can be vectorised (the values are the same). No FMA
+# contraction in its AVX clones, so every operation rounds as in the scalar evaluator.
+set_source_files_properties(src/field/batch_eval.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 frep_target_defaults(frep_field)
 
 add_library(frep_mesh STATIC

@@ -241,6 +241,16 @@ TEST(mesh_shape, same_result_for_one_and_two_threads) {
   EXPECT_EQ(a.vertices, b.vertices);
 }
 
+TEST(mesh_shape, same_result_for_three_threads) {
+  // One and two threads merge in place (two take items from both ends); three or more copy
+  // every piece into a new mesh: the same mesh either way.
+  const model::Shape s = model::torus(10, 3) - model::sphere(8);
+  const TriMesh a = mesh_shape(s, at(0.3, 1));
+  const TriMesh c = mesh_shape(s, at(0.3, 3));
+  EXPECT_EQ(a.triangles, c.triangles);
+  EXPECT_EQ(a.vertices, c.vertices);
+}
+
 TEST(mesh_shape, specialised_tapes_give_the_same_mesh) {
   // The bearing (15 folded balls between two grooved races) at cells larger than its 0.2 mm
   // gaps: the octree boxes evaluate tapes specialised to them, which must give the full tape's

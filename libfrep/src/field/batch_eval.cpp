@@ -14,8 +14,9 @@
 #include "scalar_ops.hpp"
 
 // On x86-64 the block loop is also compiled for AVX2 and AVX-512 (four and eight doubles per
-// instruction instead of two) and picked at load time for the CPU; without FMA, so every
-// operation rounds as in the scalar evaluator.
+// instruction instead of two) and picked at load time for the CPU; built with
+// -ffp-contract=off, so no multiply-add is fused and every operation rounds as in the scalar
+// evaluator.
 #if defined(__x86_64__) && defined(__has_attribute)
 #if __has_attribute(target_clones)
 #define FREP_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))

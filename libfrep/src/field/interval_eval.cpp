@@ -125,6 +125,10 @@ IntervalEvaluator::IntervalEvaluator(IntervalEvaluator&&) noexcept = default;
 IntervalEvaluator& IntervalEvaluator::operator=(IntervalEvaluator&&) noexcept = default;
 
 Interval IntervalEvaluator::eval(const Box3& box) {
+  if (!tape_) {
+    throw Error(ErrorCode::InvalidParameter, "IntervalEvaluator::eval",
+                "IntervalEvaluator::eval: this evaluator has no tape of its own; pass one");
+  }
   return eval(*tape_, box);
 }
 

@@ -769,51 +769,52 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   for (unsigned t = 0; t < threads; ++t) {
     workers[t]->reserve(std::size_t(9 * surface_cells / (t == 0 ? 1 : threads)) + 4096);
   }
-  // Pieces are stored at their item's index, so the merge sees one order for any threads.
+  // Weld, first pass (in piece order, only vertices on item faces): a shared edge keeps the
+  // number it got in the first piece that has it; the other vertices are numbered in piece
+  // order. Thread 0 welds each of its pieces as soon as every earlier one is welded (with one
+  // or two threads its items are 0, 1, 2, ...), the rest is welded after.
   std::vector<Piece> pieces(items.size());
+  std::vector<std::size_t> vertex_base(pieces.size() + 1, 0), triangle_base(pieces.size() + 1, 0);
+  std::vector<std::vector<std::uint32_t>> shared_index(pieces.size());
+  KeyMap weld(4096);
+  std::size_t welded = 0;
+  const auto weld_piece = [&](std::size_t i) {
+    const Piece& p = pieces[i];
+    const Output& o = workers[p.worker]->output();
+    const std::uint32_t* ids = o.shared.data() + p.shared_begin;
+    const std::uint64_t* keys = o.shared_keys.data() + p.shared_begin;
+    std::size_t repeats = 0;
+    shared_index[i].resize(p.shared_count);
+    for (std::size_t j = 0; j < p.shared_count; ++j) {
+      const std::size_t fresh = vertex_base[i] + ids[j] - repeats;
+      bool inserted = false;
+      shared_index[i][j] = weld.find_or_insert(keys[j], std::uint32_t(fresh), inserted);
+      if (!inserted) ++repeats;
+    }
+    vertex_base[i + 1] = vertex_base[i] + p.vertex_count - repeats;
+    triangle_base[i + 1] = triangle_base[i] + p.triangle_count;
+    if (vertex_base[i + 1] >= std::numeric_limits<std::uint32_t>::max()) {
+      throw Error(ErrorCode::InvalidParameter, "resolution",
+                  "mesh_shape: resolution " + format_number(g.h) +
+                      " gives more than 2^32 vertices; use a coarser resolution");
+    }
+  };
+  // Pieces are stored at their item's index, so the merge sees one order for any threads.
   parallel_for(
       threads, items.size(), stop, ctx,
-      [&](unsigned t, std::size_t i) { pieces[i] = workers[t]->run(items[i]); },
+      [&](unsigned t, std::size_t i) {
+        pieces[i] = workers[t]->run(items[i]);
+        if (t == 0 && i == welded) weld_piece(welded++);  // only thread 0 touches `welded`
+      },
       [&](std::size_t done) { report(0.02 + 0.88 * double(done) / double(items.size())); },
       /*both_ends=*/true);
-
-  // Weld, first pass (serial, only vertices on item faces): a shared edge keeps the number it
-  // got in the first piece that has it; the other vertices are numbered in piece order.
-  std::size_t shared = 0, triangle_count = 0;
-  for (const Piece& p : pieces) {
-    shared += p.shared_count;
-    triangle_count += p.triangle_count;
-  }
+  std::size_t triangle_count = 0;
+  for (const Piece& p : pieces) triangle_count += p.triangle_count;
   if (triangle_count == 0) {
     throw Error(ErrorCode::InvalidParameter, "region",
                 "mesh_shape: no surface in the region: the field is positive at every grid point");
   }
-  std::vector<std::size_t> vertex_base(pieces.size() + 1, 0), triangle_base(pieces.size() + 1, 0);
-  std::vector<std::vector<std::uint32_t>> shared_index(pieces.size());
-  {
-    KeyMap weld(shared);
-    for (std::size_t i = 0; i < pieces.size(); ++i) {
-      const Piece& p = pieces[i];
-      const Output& o = workers[p.worker]->output();
-      const std::uint32_t* ids = o.shared.data() + p.shared_begin;
-      const std::uint64_t* keys = o.shared_keys.data() + p.shared_begin;
-      std::size_t repeats = 0;
-      shared_index[i].resize(p.shared_count);
-      for (std::size_t j = 0; j < p.shared_count; ++j) {
-        const std::size_t fresh = vertex_base[i] + ids[j] - repeats;
-        bool inserted = false;
-        shared_index[i][j] = weld.find_or_insert(keys[j], std::uint32_t(fresh), inserted);
-        if (!inserted) ++repeats;
-      }
-      vertex_base[i + 1] = vertex_base[i] + p.vertex_count - repeats;
-      triangle_base[i + 1] = triangle_base[i] + p.triangle_count;
-      if (vertex_base[i + 1] >= std::numeric_limits<std::uint32_t>::max()) {
-        throw Error(ErrorCode::InvalidParameter, "resolution",
-                    "mesh_shape: resolution " + format_number(g.h) +
-                        " gives more than 2^32 vertices; use a coarser resolution");
-      }
-    }
-  }
+  for (; welded < pieces.size(); ++welded) weld_piece(welded);
   report(0.92);
 
   // Second pass (by piece): copy positions and renumber triangles into place. When worker 0

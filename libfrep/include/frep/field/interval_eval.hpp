@@ -22,7 +22,8 @@ class IntervalEvaluator {
   IntervalEvaluator(IntervalEvaluator&&) noexcept;
   IntervalEvaluator& operator=(IntervalEvaluator&&) noexcept;
 
-  /// Bounds of F over `box` (which must be non-empty; infinite sides are allowed).
+  /// Bounds of F over `box` (which must be non-empty; infinite sides are allowed), for the
+  /// constructor's tape; throws Error(InvalidParameter) for an evaluator built without one.
   Interval eval(const Box3& box);
   /// Bounds over `box` of any tape (for example a specialised one); the scratch grows to fit.
   /// `tape` must stay alive until the next eval if specialize() or registers() are used.
