@@ -128,7 +128,8 @@ exchange::FrepFile resolve_model(const std::string& arg, const std::vector<std::
         if (auto it = overrides.find(p.name); it != overrides.end()) p.value = it->second;
         f.params.push_back(std::move(p));
       }
-      f.bodies.push_back({arg, exchange::build_part(*def, overrides), std::nullopt, {}});
+      for (auto& b : exchange::build_part_bodies(*def, overrides))
+        f.bodies.push_back({std::move(b.name), std::move(b.shape), std::move(b.material), {}});
       return f;
     });
   }

@@ -71,6 +71,8 @@ frep_target_defaults(frep_mesh)
 add_library(frep_parts STATIC
   src/parts/samples.cpp
   src/parts/material.cpp
+  src/parts/part.cpp
+  src/parts/catalogue.cpp
 )
 target_link_libraries(frep_parts PUBLIC frep_model)
 frep_target_defaults(frep_parts)

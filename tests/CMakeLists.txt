@@ -54,6 +54,7 @@ frep_add_test_binary(frep_exchange_tests
   exchange/part_library_test.cpp
   exchange/samples_test.cpp
   parts/material_test.cpp
+  parts/part_test.cpp
 )
 
 # The frep program run as a child process: its path is compiled in, and it is built first.

@@ -421,7 +421,9 @@ TEST(parse_frep, CustomPartRegistryHook) {
       {"peg",
        "a peg",
        {{"d", 4, 4, 1, 10, "mm", "diameter", {}}, {"h", 10, 10, 1, 100, "mm", "height", {}}},
-       [](const std::map<std::string, double>& v) { return cylinder(v.at("d") / 2, v.at("h")); }});
+       [](const std::map<std::string, double>& v) {
+         return std::vector<parts::Body>{{"peg", cylinder(v.at("d") / 2, v.at("h")), std::nullopt}};
+       }});
   ReadOptions o;
   o.parts = &reg;
   EXPECT_TRUE(equal(read("export part peg(d = 6) as \"p\"", o).shape(), cylinder(3, 10)));

@@ -263,7 +263,9 @@ TEST(PartRegistry, BuiltinHoldsTheSamplesAndBuildPartChecksRanges) {
   PartDefinition peg{"peg",
                      "a peg",
                      {{"d", 4, 4, 1, 10, "mm", "diameter", {}}},
-                     [](const std::map<std::string, double>& v) { return sphere(v.at("d")); }};
+                     [](const std::map<std::string, double>& v) {
+                       return std::vector<parts::Body>{{"peg", sphere(v.at("d")), std::nullopt}};
+                     }};
   EXPECT_TRUE(equal(build_part(peg, {{"d", 6}}), sphere(6)));
   EXPECT_TRUE(equal(build_part(peg, {}), sphere(4)));
   try {
@@ -293,7 +295,9 @@ TEST(PartRegistry, PartCallArgumentsAreCheckedAtTheCall) {
   reg.add({"peg",
            "a peg",
            {{"d", 4, 4, 1, 10, "mm", "diameter", {}}},
-           [](const std::map<std::string, double>& v) { return sphere(v.at("d")); }});
+           [](const std::map<std::string, double>& v) {
+             return std::vector<parts::Body>{{"peg", sphere(v.at("d")), std::nullopt}};
+           }});
   ReadOptions o;
   o.parts = &reg;
   try {

@@ -19,13 +19,26 @@ namespace fs = std::filesystem;
 
 PartRegistry make_builtin() {
   PartRegistry r;
-  // The samples are parts without parameters until the parts library gives them some.
+  // The samples are parts without parameters; a catalogue part of the same name replaces one.
   for (const auto& s : parts::samples()) {
     PartDefinition d;
     d.name = std::string(s.name);
     d.description = std::string(s.description);
     auto* build = s.build;
-    d.build = [build](const std::map<std::string, double>&) { return build(); };
+    const std::string name = d.name;
+    d.build = [build, name](const std::map<std::string, double>&) {
+      return std::vector<parts::Body>{{name, build(), std::nullopt}};
+    };
+    r.add(std::move(d));
+  }
+  for (const parts::Part& p : parts::catalogue()) {
+    PartDefinition d;
+    d.name = p.name;
+    d.description = p.description;
+    for (const parts::Parameter& q : p.params)
+      d.params.push_back({q.name, q.default_value, q.default_value, q.lo, q.hi, q.unit, q.doc, {}});
+    const parts::Part* part = &p;  // the catalogue lives as long as the program
+    d.build = [part](const std::map<std::string, double>& v) { return parts::build(*part, v); };
     r.add(std::move(d));
   }
   return r;
@@ -61,7 +74,8 @@ const PartRegistry& PartRegistry::builtin() {
   return r;
 }
 
-model::Shape build_part(const PartDefinition& part, const std::map<std::string, double>& values) {
+std::vector<parts::Body> build_part_bodies(const PartDefinition& part,
+                                           const std::map<std::string, double>& values) {
   std::vector<std::string> names;
   for (const auto& p : part.params) names.push_back(p.name);
   for (const auto& [name, value] : values) {
@@ -80,6 +94,10 @@ model::Shape build_part(const PartDefinition& part, const std::map<std::string, 
     full[p.name] = v;
   }
   return part.build(full);
+}
+
+model::Shape build_part(const PartDefinition& part, const std::map<std::string, double>& values) {
+  return parts::unite(build_part_bodies(part, values));
 }
 
 fs::path user_library_folder() {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "frep/model/shape.hpp"
+#include "frep/parts/part.hpp"
 
 namespace frep::exchange {
 
@@ -42,9 +43,10 @@ struct PartDefinition {
   std::string name;         ///< snake_case, the spelling of `part NAME(...)`
   std::string description;  ///< one line
   std::vector<PartParameter> params;
-  /// Builds the part from a value for every parameter (defaults filled, ranges checked by the
-  /// caller); may throw frep::Error(InvalidParameter) for combinations the ranges cannot say.
-  std::function<model::Shape(const std::map<std::string, double>& values)> build;
+  /// Builds the part's bodies from a value for every parameter (defaults filled, ranges checked
+  /// by the caller); may throw frep::Error(InvalidParameter) for combinations the ranges cannot
+  /// say.
+  std::function<std::vector<parts::Body>(const std::map<std::string, double>& values)> build;
 };
 
 /// A set of built-in parts, looked up by name.
@@ -55,8 +57,9 @@ class PartRegistry {
   const PartDefinition* find(std::string_view name) const;
   std::span<const PartDefinition> parts() const { return parts_; }
 
-  /// The registry every reader uses by default. It holds the built-in samples as parts without
-  /// parameters (frep/parts/samples.hpp); the mechanical parts library registers its parts here.
+  /// The registry every reader uses by default: the parts catalogue (frep/parts/part.hpp) and
+  /// the built-in samples (frep/parts/samples.hpp) as parts without parameters, a part of the
+  /// catalogue replacing a sample of the same name.
   static const PartRegistry& builtin();
 
  private:
@@ -66,6 +69,9 @@ class PartRegistry {
 /// Builds `part` with `values` for some of its parameters (the rest take their defaults).
 /// Throws frep::Error(InvalidParameter) naming an unknown parameter (with the valid ones) or a
 /// value outside its range (with the range).
+std::vector<parts::Body> build_part_bodies(const PartDefinition& part,
+                                           const std::map<std::string, double>& values);
+/// The union of build_part_bodies(), for a part used in an expression.
 model::Shape build_part(const PartDefinition& part, const std::map<std::string, double>& values);
 
 /// The user's own part folder: $XDG_DATA_HOME/frep/parts, else ~/.local/share/frep/parts
