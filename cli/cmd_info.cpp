@@ -3,6 +3,7 @@
 // as text or as one JSON object.
 #include <unistd.h>
 
+#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -10,9 +11,11 @@
 
 #include "commands.hpp"
 #include "frep/error.hpp"
+#include "frep/field/bounds.hpp"
 #include "frep/mesh/mass_properties.hpp"
 #include "frep/mesh/mesher.hpp"
 #include "frep/mesh/validate.hpp"
+#include "model_source.hpp"
 
 namespace frep::cli {
 
@@ -25,8 +28,10 @@ constexpr const char* kInfoHelp =
     "Meshes <model> (a built-in sample name, see 'frep samples') and prints its volume, area,\n"
     "bounding box, centroid and triangle count, whether the mesh is closed, manifold,\n"
     "outward-oriented and free of self-intersections, and, when a density is known (from the\n"
-    "model's material or --density), its mass and inertia tensor. Lengths are in mm, masses in\n"
-    "kg, inertia in kg*mm^2 (about the centroid, model axes).\n"
+    "model's material or --density), its mass and inertia tensor. Bodies of different\n"
+    "materials (a bearing with ceramic balls) are meshed and weighed one by one, each with its\n"
+    "own density; the centroid is then the centre of mass. Lengths are in mm, masses in kg,\n"
+    "inertia in kg*mm^2 (about the centroid, model axes).\n"
     "\n"
     "options:\n"
     "  -p, --param NAME=VALUE  set a model parameter (repeatable)\n"
@@ -50,6 +55,41 @@ nlohmann::json mat_json(const Mat3& m) {
 
 const char* yes_no(bool b) {
   return b ? "yes" : "no";
+}
+
+// One body's share of a multi-material model.
+struct BodyMass {
+  std::string name, material;
+  double density = 0, mass = 0;
+};
+
+// Mass properties of bodies of different materials: each body meshed and integrated with its
+// own density, then summed (inertia about the origin adds; moved to the common centre of mass
+// by the parallel-axis rule).
+mesh::MassProperties combined_mass(const exchange::FrepFile& f, mesh::MeshOptions o,
+                                   std::vector<BodyMass>& shares) {
+  mesh::MassProperties total;
+  Vec3 moment = Vec3::Zero();
+  for (const auto& b : f.bodies) {
+    const mesh::MassProperties p =
+        mesh::mass_properties(mesh::mesh_shape(b.shape, o), b.material->density);
+    shares.push_back({b.name, b.material->name, b.material->density, p.mass});
+    total.volume += p.volume;
+    total.area += p.area;
+    total.mass += p.mass;
+    moment += p.mass * p.centroid;
+    total.inertia_origin += p.inertia_origin;
+  }
+  const Vec3 c = moment / total.mass;
+  total.centroid = c;
+  total.density = total.mass / (total.volume * 1e-9);
+  total.inertia =
+      total.inertia_origin - total.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+  total.inertia = 0.5 * (total.inertia + total.inertia.transpose()).eval();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eigen(total.inertia);
+  total.principal_moments = eigen.eigenvalues();
+  total.principal_axes = eigen.eigenvectors();
+  return total;
 }
 
 }  // namespace
@@ -90,7 +130,16 @@ int run_info(Args& args) {
   }
   if (!model) throw UsageError{"info needs a model; see 'frep info --help'"};
   const LoadedModel loaded = load_model(*model, overrides);
-  if (!density) density = loaded.density;  // --density wins over the material
+  // Bodies of different materials (a bearing with ceramic balls) get a mass each; --density
+  // wins over every material.
+  std::optional<exchange::FrepFile> parts_file;
+  if (!density && !loaded.density) {
+    exchange::FrepFile f = resolve_model(*model, overrides);
+    bool all = f.bodies.size() > 1;
+    for (const auto& b : f.bodies) all &= b.material.has_value();
+    if (all) parts_file = std::move(f);
+  }
+  if (!density) density = loaded.density;
 
   const auto start = std::chrono::steady_clock::now();
   Progress progress(progress_flag || ::isatty(STDERR_FILENO), ::isatty(STDERR_FILENO));
@@ -111,6 +160,17 @@ int run_info(Args& args) {
   // Mass properties need an enclosed volume; an inside-out or open mesh reports without them.
   std::optional<mesh::MassProperties> mass;
   if (mesh::signed_volume(m) > 0) mass = mesh::mass_properties(m, density.value_or(0));
+  std::vector<BodyMass> shares;
+  if (mass && parts_file) {
+    mesh::MeshOptions per_body = options;
+    per_body.progress = {};
+    if (per_body.resolution <= 0)
+      per_body.resolution = field::bounds(loaded.shape).size().maxCoeff() / 100;
+    const double union_volume = mass->volume;
+    mass = combined_mass(*parts_file, per_body, shares);
+    mass->volume = union_volume;  // the union's own mesh measures the shape
+    density = mass->density;
+  }
   const double volume = mass ? mass->volume : mesh::signed_volume(m);
   const double area = mesh::surface_area(m);
   const Vec3 centroid = mass ? mass->centroid : box.center();
@@ -140,6 +200,15 @@ int run_info(Args& args) {
       j["inertia"] = mat_json(mass->inertia);
       j["inertia_origin"] = mat_json(mass->inertia_origin);
       j["principal_moments"] = vec_json(mass->principal_moments);
+      if (!shares.empty()) {
+        j.erase("density");
+        j["bodies"] = nlohmann::json::array();
+        for (const auto& b : shares)
+          j["bodies"].push_back({{"name", b.name},
+                                 {"material", b.material},
+                                 {"density", b.density},
+                                 {"mass", b.mass}});
+      }
     }
     j["seconds"] = mesh_seconds;
     std::printf("%s\n", j.dump(2).c_str());
@@ -158,8 +227,15 @@ int run_info(Args& args) {
               yes_no(valid.closed), yes_no(valid.manifold), yes_no(valid.outward_oriented),
               yes_no(valid.self_intersecting), valid.summary().c_str());
   if (mass && density) {
-    std::printf("density    %s kg/m3%s\n", format_g(*density).c_str(),
-                loaded.material.empty() ? "" : (" (" + loaded.material + ")").c_str());
+    if (shares.empty()) {
+      std::printf("density    %s kg/m3%s\n", format_g(*density).c_str(),
+                  loaded.material.empty() ? "" : (" (" + loaded.material + ")").c_str());
+    } else {
+      std::printf("bodies     %zu, each with its own material:\n", shares.size());
+      for (const auto& b : shares)
+        std::printf("           %-16s %-16s %s kg/m3, %s kg\n", b.name.c_str(), b.material.c_str(),
+                    format_g(b.density).c_str(), format_g(b.mass).c_str());
+    }
     std::printf("mass       %s kg\n", format_g(mass->mass).c_str());
     const double big = mass->inertia.cwiseAbs().maxCoeff();
     std::printf("inertia    kg*mm2, about the centroid:\n");

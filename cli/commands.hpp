@@ -115,5 +115,20 @@ class Progress {
 int run_info(Args& args);
 /// `frep check`: reads and validates a mesh file (cmd_check.cpp).
 int run_check(Args& args);
+/// `frep contact`: clearance or interference of two solids (cmd_contact.cpp).
+int run_contact(Args& args);
+
+/// True when `path` ends in .step or .stp (any case).
+bool is_step_path(const std::string& path);
+/// True when an export command line (argv[2..]) names a .step/.stp output (cmd_step.cpp).
+bool wants_step_export(int argc, char** argv);
+/// `frep export ... -o FILE.step`: the STEP writer and its options (cmd_step.cpp).
+int run_export_step(Args& args);
+/// True when an `export` command line writes a .scad file (its -o/--output ends in .scad).
+bool is_scad_export(int argc, char** argv);
+/// `frep export <model> -o FILE.scad`: the OpenSCAD writer (cmd_scad.cpp).
+int run_export_scad(Args& args);
+/// `frep render`: a shaded PNG preview of a model or mesh file (cmd_render.cpp).
+int run_render(Args& args);
 
 }  // namespace frep::cli

@@ -39,11 +39,15 @@ constexpr const char* kMainHelp =
     "commands:\n"
     "  export <model> -o <file>  mesh a model and write it as .stl, .ascii.stl, .obj, .off, "
     ".ply or .3mf\n"
+    "                            or as .step/.stp (exact solids where analytic; see\n"
+    "                            'frep export -o x.step --help')\n"
     "  info <model>              mesh a model and report volume, area, bbox, validity, mass\n"
     "  samples                   list the built-in sample models\n"
     "  parts                     list the built-in parts and the user's part files\n"
     "  check <mesh file>         validate a mesh: closed, manifold, oriented, no "
     "self-intersections\n"
+    "  render <model> -o <png>   draw a shaded PNG picture of a model or mesh file\n"
+    "  contact <a> [<b>]         clearance or interference of two models or two bodies\n"
     "\n"
     "Run 'frep <command> --help' for the options of a command.\n";
 
@@ -63,6 +67,7 @@ constexpr const char* kExportHelp =
     "side)\n"
     "  --threads N          worker threads, >= 1 (default: every core)\n"
     "  --progress           show progress on stderr even when it is not a terminal\n"
+    "  -o FILE.scad         an OpenSCAD library instead: see 'frep export -o x.scad --help'\n"
     "  -h, --help           show this help\n";
 
 constexpr const char* kSamplesHelp =
@@ -130,6 +135,32 @@ int run_export(Args& args) {
   options.threads = threads;
   options.cancel = &g_cancel;
   options.progress = [&](double f) { progress(f); };
+  if (format == frep::mesh::MeshFormat::ThreeMf) {
+    // 3MF keeps a part's bodies (a bearing's races and balls) as separate coloured objects,
+    // each meshed at the whole model's cell size.
+    const frep::exchange::FrepFile file = resolve_model(*model, overrides);
+    if (file.bodies.size() > 1) {
+      frep::mesh::MeshOptions each = options;
+      each.progress = {};
+      if (each.resolution <= 0)
+        each.resolution = frep::field::bounds(shape).size().maxCoeff() / 100;
+      std::vector<frep::mesh::NamedMesh> objects;
+      for (const auto& b : file.bodies) {
+        frep::mesh::NamedMesh o{b.name, frep::mesh::mesh_shape(b.shape, each), {}, {}};
+        if (b.material) {
+          const auto c = b.material->color;
+          o.color = {std::uint8_t(std::lround(255 * c[0])), std::uint8_t(std::lround(255 * c[1])),
+                     std::uint8_t(std::lround(255 * c[2])), 255};
+          o.material = b.material->name;
+        }
+        objects.push_back(std::move(o));
+      }
+      frep::mesh::write_mesh(*output, objects, format);
+      std::printf("wrote %s: %zu bodies, %.2f s\n", output->c_str(), objects.size(),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      return 0;
+    }
+  }
   frep::mesh::TriMesh mesh;
   try {
     mesh = frep::mesh::mesh_shape(shape, options);
@@ -186,13 +217,21 @@ int main(int argc, char** argv) {
       std::fputs(kMainHelp, stdout);
       return 0;
     }
+#ifdef FREP_WITH_OPENSCAD
+    if (command == "export" && is_scad_export(argc, argv)) return run_export_scad(args);
+#endif
+#ifdef FREP_WITH_STEP
+    if (command == "export" && wants_step_export(argc, argv)) return run_export_step(args);
+#endif
     if (command == "export") return run_export(args);
     if (command == "samples") return run_samples(args);
     if (command == "parts") return run_parts(args);
     if (command == "info") return run_info(args);
     if (command == "check") return run_check(args);
+    if (command == "contact") return run_contact(args);
+    if (command == "render") return run_render(args);
     throw UsageError{"unknown command '" + command +
-                     "'; valid: export, info, samples, parts, check"};
+                     "'; valid: export, info, samples, parts, check, render, contact"};
   } catch (const UsageError& e) {
     std::fprintf(stderr, "frep: %s\n", e.message.c_str());
     return kUsage;

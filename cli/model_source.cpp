@@ -100,6 +100,7 @@ nlohmann::json param_json(const exchange::PartParameter& p) {
       {"name", p.name}, {"default", p.default_value}, {"unit", p.unit}, {"doc", p.doc}};
   j["min"] = std::isfinite(p.lo) ? nlohmann::json(p.lo) : nlohmann::json(nullptr);
   j["max"] = std::isfinite(p.hi) ? nlohmann::json(p.hi) : nlohmann::json(nullptr);
+  j["integer"] = p.integer;
   return j;
 }
 
@@ -108,6 +109,7 @@ void print_params(const std::vector<exchange::PartParameter>& params) {
     std::string line = p.name + " = " + format_number(p.default_value);
     if (!p.unit.empty()) line += " " + p.unit;
     if (p.has_range()) line += " in " + p.range_text();
+    if (p.integer) line += ", whole";
     std::printf("      %-36s %s\n", line.c_str(), p.doc.c_str());
   }
 }

@@ -16,6 +16,8 @@ add_library(frep_model STATIC
   src/model/patterns.cpp
   src/model/modifiers.cpp
   src/model/sweep.cpp
+  src/model/gear_geometry.cpp
+  src/model/gear.cpp
 )
 target_include_directories(frep_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(frep_model PUBLIC Eigen3::Eigen)
@@ -33,6 +35,7 @@ add_library(frep_field STATIC
   src/field/gradient_eval.cpp
   src/field/sampled_surface.cpp
   src/field/bounds.cpp
+  src/field/lower_gear.cpp
 )
 target_link_libraries(frep_field PUBLIC frep_model PRIVATE Boost::boost)
 # errno is never read; without it sqrt can be vectorised (the values are the same). No FMA
@@ -61,6 +64,7 @@ add_library(frep_mesh STATIC
   src/mesh/validate.cpp
   src/mesh/validate_cgal.cpp
   src/mesh/mass_properties.cpp
+  src/mesh/contact.cpp
 )
 target_link_libraries(frep_mesh PUBLIC frep_field PRIVATE Threads::Threads CGAL::CGAL
   PkgConfig::LIBZIP EXPAT::EXPAT)
@@ -73,6 +77,12 @@ add_library(frep_parts STATIC
   src/parts/material.cpp
   src/parts/part.cpp
   src/parts/catalogue.cpp
+  src/parts/ball_bearing.cpp
+  src/parts/spring.cpp
+  src/parts/roller_chain.cpp
+  src/parts/rivet.cpp
+  src/parts/corkscrew.cpp
+  src/parts/gears.cpp
 )
 target_link_libraries(frep_parts PUBLIC frep_model)
 frep_target_defaults(frep_parts)
@@ -92,6 +102,35 @@ add_library(frep_exchange STATIC
 target_link_libraries(frep_exchange PUBLIC frep_model frep_parts)
 frep_target_defaults(frep_exchange)
 
+# STEP export and BRep lowering on OpenCASCADE, kept out of `frep` so that only its users link
+# OCCT. OCCT stays inside src/exchange/step/ (public headers: exchange/step_writer.hpp, brep.hpp).
+if(FREP_BUILD_STEP)
+  add_library(frep_step STATIC
+    src/exchange/step/exact_support.cpp
+    src/exchange/step/lower_exact.cpp
+    src/exchange/step/lower_gear.cpp
+    src/exchange/step/mesh_solid.cpp
+    src/exchange/step/step_writer.cpp
+  )
+  target_link_libraries(frep_step PUBLIC frep_exchange frep_mesh frep_field)
+  target_include_directories(frep_step SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  target_link_libraries(frep_step PRIVATE TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo
+    TKTopAlgo TKPrim TKBO TKBool TKShHealing TKOffset TKFillet TKMesh TKXSBase TKSTEPBase TKSTEP
+    TKSTEP209 TKSTEPAttr TKXCAF TKXDESTEP TKLCAF TKCAF TKCDF)
+  frep_target_defaults(frep_step)
+endif()
+
+# Shaded PNG previews of models and meshes (frep render); libpng stays inside png.cpp.
+find_package(PNG REQUIRED)
+add_library(frep_render STATIC
+  src/exchange/render/render.cpp
+  src/exchange/render/mesh_bodies.cpp
+  src/exchange/render/png.cpp
+)
+target_link_libraries(frep_render PUBLIC frep_exchange frep_mesh PRIVATE PNG::PNG Threads::Threads)
+frep_target_defaults(frep_render)
+
 # The whole core as one target for users of the library.
 add_library(frep INTERFACE)
 target_link_libraries(frep INTERFACE frep_model frep_field frep_mesh frep_parts frep_exchange)
+target_link_libraries(frep INTERFACE frep_render)

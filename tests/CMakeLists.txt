@@ -43,6 +43,7 @@ frep_add_test_binary(frep_mesh_tests
   mesh/boundary_smoothing_test.cpp
   mesh/decimate_test.cpp
   mesh/parametric_mesher_test.cpp
+  mesh/contact_test.cpp
 )
 # The 3MF tests open the package themselves to look at its XML.
 target_link_libraries(frep_mesh_tests PRIVATE PkgConfig::LIBZIP)
@@ -55,12 +56,53 @@ frep_add_test_binary(frep_exchange_tests
   exchange/samples_test.cpp
   parts/material_test.cpp
   parts/part_test.cpp
+  parts/ball_bearing_test.cpp
+  parts/spring_test.cpp
+  parts/rivet_test.cpp
+  parts/roller_chain_test.cpp
+  parts/corkscrew_test.cpp
+  parts/gears_test.cpp
 )
+
+# The STEP writer, read back with OCCT; the CLI's STEP export; the file opened in FreeCAD.
+if(TARGET frep_step)
+  frep_add_test_binary(frep_step_tests
+    step/step_read.cpp
+    step/brep_test.cpp
+    step/step_writer_test.cpp
+  )
+  target_link_libraries(frep_step_tests PRIVATE frep_step TKernel TKMath TKG3d TKBRep TKGeomBase
+    TKGeomAlgo TKTopAlgo TKXSBase TKSTEP TKXCAF TKXDESTEP TKLCAF TKCAF TKCDF)
+  target_include_directories(frep_step_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  target_sources(frep_step_tests PRIVATE step/freecad_step_test.cpp)
+  target_link_libraries(frep_step_tests PRIVATE nlohmann_json::nlohmann_json)
+  if(TARGET frep_cli)
+    target_sources(frep_step_tests PRIVATE step/step_cli_test.cpp)
+    target_compile_definitions(frep_step_tests PRIVATE FREP_EXECUTABLE="$<TARGET_FILE:frep_cli>")
+    add_dependencies(frep_step_tests frep_cli)
+  endif()
+endif()
 
 # The frep program run as a child process: its path is compiled in, and it is built first.
 if(TARGET frep_cli)
-  frep_add_test_binary(frep_cli_tests cli/cli_test.cpp cli/model_source_test.cpp)
+  frep_add_test_binary(frep_cli_tests cli/cli_test.cpp cli/model_source_test.cpp
+    cli/cmd_contact_test.cpp)
   target_link_libraries(frep_cli_tests PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(frep_cli_tests PRIVATE FREP_EXECUTABLE="$<TARGET_FILE:frep_cli>")
   add_dependencies(frep_cli_tests frep_cli)
+endif()
+
+# PNG previews (frep_render): pictures with known projections, and `frep render` itself.
+frep_add_test_binary(frep_render_tests exchange/render_test.cpp)
+if(TARGET frep_cli)
+  target_sources(frep_render_tests PRIVATE cli/render_cli_test.cpp)
+  target_compile_definitions(frep_render_tests PRIVATE FREP_EXECUTABLE="$<TARGET_FILE:frep_cli>")
+  add_dependencies(frep_render_tests frep_cli)
+endif()
+
+# The Python module with the interpreter it is built for, and the FreeCAD workbench driven in
+# the real FreeCAD (registered only where FreeCAD is installed).
+if(TARGET frep_python)
+  add_subdirectory(python)
+  add_subdirectory(freecad)
 endif()

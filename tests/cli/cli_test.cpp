@@ -234,7 +234,10 @@ TEST_F(frep_cli, info_json_has_the_keys_and_plausible_values) {
   EXPECT_TRUE(j["closed"].get<bool>());
   EXPECT_TRUE(j["manifold"].get<bool>());
   EXPECT_FALSE(j["self_intersecting"].get<bool>());
-  EXPECT_FALSE(j.contains("mass"));  // no material, no --density
+  // The rivet part is steel: its mass follows from the volume and 7850 kg/m3.
+  ASSERT_TRUE(j.contains("mass"));
+  EXPECT_EQ(j["material"], "steel");
+  EXPECT_NEAR(j["mass"].get<double>(), j["volume"].get<double>() * 7850e-9, 1e-12);
 
   const Sampled s = sample_field(parts::find_sample("rivet")->build(), 0.05);
   const double volume = j["volume"].get<double>();

@@ -150,10 +150,16 @@ TEST_F(frep_cli_models, BadOverridesAreUsageErrorsNamingTheValidParameters) {
   const Result malformed = frep({"export", "rivet", "-p", "r", "-o", path("out/b.stl")});
   EXPECT_EQ(malformed.code, 2);
   EXPECT_NE(malformed.err.find("valid: name=value"), std::string::npos) << malformed.err;
-  const Result sample = frep({"export", "rivet", "-p", "r=1", "-o", path("out/b.stl")});
+  const Result sample = frep({"export", "quadrics", "-p", "r=1", "-o", path("out/b.stl")});
   EXPECT_EQ(sample.code, 2);
-  EXPECT_NE(sample.err.find("part rivet has no parameter 'r'; valid: none"), std::string::npos)
+  EXPECT_NE(sample.err.find("part quadrics has no parameter 'r'; valid: none"), std::string::npos)
       << sample.err;
+  // A catalogue part lists its parameters.
+  const Result part = frep({"export", "rivet", "-p", "r=1", "-o", path("out/b.stl")});
+  EXPECT_EQ(part.code, 2);
+  EXPECT_NE(part.err.find("part rivet has no parameter 'r'; valid: head, d, length, smoothing"),
+            std::string::npos)
+      << part.err;
   EXPECT_EQ(outputs(), 0u);
 }
 

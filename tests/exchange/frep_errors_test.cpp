@@ -109,7 +109,8 @@ TEST(parse_frep_errors, UnknownNamesSuggestTheNearestOne) {
                  "export cylinder(r = 1, hh = 2) as \"c\"", 24);
   expect_message("material stel", "t.frep:1:10",
                  "unknown material 'stel' (did you mean 'steel'?); valid: steel, "
-                 "stainless_steel, aluminium_6061, brass, bronze, titanium, pom, nylon6, ptfe, "
+                 "stainless_steel, aluminium_6061, brass, bronze, titanium, bearing_steel, "
+                 "silicon_nitride, pom, nylon6, ptfe, "
                  "rubber, or define it: material stel { density = ..., young = ..., poisson = "
                  "... }",
                  "material stel", 10);

@@ -14,6 +14,7 @@
 
 #include "frep/error.hpp"
 #include "frep/model.hpp"
+#include "frep/parts/part.hpp"
 #include "frep/parts/samples.hpp"
 
 namespace frep::exchange {
@@ -124,6 +125,10 @@ TEST(parse_frep, EveryNodeKindHasASpelling) {
       {"shell(a, t = 0.2)", shell(a, 0.2)},
       {"helical_sweep(translate(a, 6, 0, 0), pitch = 5, turns = 3)",
        helical_sweep(translate(a, 6, 0, 0), 5, 3)},
+      {"involute_gear(module = 2, teeth = 17, thickness = 5, helix_angle = 10, herringbone = true)",
+       involute_gear(GearProfile{.module = 2, .teeth = 17}, 5, 10, true)},
+      {"rack(module = 1.5, teeth = 4, thickness = 3, height = 6)",
+       rack(RackProfile{.module = 1.5, .teeth = 4, .height = 6}, 3)},
   };
   std::set<NodeKind> covered;
   for (const auto& [text, expected] : cases) {
@@ -409,10 +414,16 @@ TEST(parse_frep, ParametricSurfacesFindTheirSeamsAndPoles) {
 }
 
 TEST(parse_frep, PartCallsReachTheBuiltInSamples) {
+  // The catalogue's rivet defaults to the paper's conical rivet: the sample itself.
   const Shape r = shape_of("part rivet()");
   EXPECT_TRUE(equal(r, parts::find_sample("rivet")->build()));
-  const Shape moved = shape_of("translate(part ball_bearing(), z = 5)");
-  EXPECT_TRUE(equal(moved.child(0), parts::find_sample("ball_bearing")->build()));
+  // A catalogue part replaces the sample of its name; a part call is the union of its bodies.
+  const Shape moved = shape_of("translate(part ball_bearing(trade_size = 6205), z = 5)");
+  const parts::Part* bearing = parts::find_part("ball_bearing");
+  ASSERT_NE(bearing, nullptr);
+  EXPECT_TRUE(equal(moved.child(0), parts::unite(parts::build(*bearing, {{"trade_size", 6205}}))));
+  EXPECT_FALSE(equal(moved.child(0), parts::find_sample("ball_bearing")->build()));
+  EXPECT_TRUE(equal(shape_of("part quadrics()"), parts::find_sample("quadrics")->build()));
 }
 
 TEST(parse_frep, CustomPartRegistryHook) {

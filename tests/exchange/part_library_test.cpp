@@ -15,6 +15,7 @@
 #include "frep/error.hpp"
 #include "frep/exchange/frep_reader.hpp"
 #include "frep/model.hpp"
+#include "frep/parts/part.hpp"
 #include "frep/parts/samples.hpp"
 
 namespace frep::exchange {
@@ -253,11 +254,31 @@ TEST_F(part_library, FindUserPartsListsEveryPartFileWithItsParameters) {
 
 TEST(PartRegistry, BuiltinHoldsTheSamplesAndBuildPartChecksRanges) {
   const PartRegistry& reg = PartRegistry::builtin();
+  // A sample is there as a part without parameters, unless the catalogue has a part of its
+  // name, which replaces it.
   for (const auto& s : parts::samples()) {
     const PartDefinition* d = reg.find(s.name);
     ASSERT_NE(d, nullptr) << s.name;
+    if (const parts::Part* p = parts::find_part(s.name)) {
+      EXPECT_EQ(d->description, p->description);
+      EXPECT_EQ(d->params.size(), p->params.size());
+      EXPECT_TRUE(equal(build_part(*d, {}), parts::unite(parts::build(*p))));
+      continue;
+    }
     EXPECT_EQ(d->description, s.description);
+    EXPECT_TRUE(d->params.empty());
     EXPECT_TRUE(equal(build_part(*d, {}), s.build()));
+  }
+  for (const parts::Part& p : parts::catalogue()) {
+    const PartDefinition* d = reg.find(p.name);
+    ASSERT_NE(d, nullptr) << p.name;
+    ASSERT_EQ(d->params.size(), p.params.size());
+    for (std::size_t i = 0; i < p.params.size(); ++i) {
+      EXPECT_EQ(d->params[i].name, p.params[i].name);
+      EXPECT_EQ(d->params[i].unit, p.params[i].unit);
+      EXPECT_EQ(d->params[i].integer, p.params[i].integer);
+      EXPECT_EQ(d->params[i].default_value, p.params[i].default_value);
+    }
   }
   EXPECT_EQ(reg.find("nope"), nullptr);
   PartDefinition peg{"peg",

@@ -97,7 +97,7 @@ class RandomModels {
   model::Shape leaf() {
     using namespace model;
     using V = model::Var;
-    switch (integer(0, 14)) {
+    switch (integer(0, 16)) {
       case 0:
         return sphere(positive());
       case 1:
@@ -152,6 +152,19 @@ class RandomModels {
         const double r1 = positive(), r2 = positive(), k = positive();
         const double apex = k * r1 / r2;
         return parametric_cone(r1, r2, positive(), k, chance(0.5) ? apex : apex * uniform(0.1, 1));
+      }
+      case 15: {
+        GearProfile g;
+        g.module = positive(), g.teeth = integer(8, 60), g.pressure_angle = uniform(14, 30);
+        g.shift = uniform(-0.4, 0.4), g.backlash = chance(0.5) ? 0.0 : uniform(0, 0.05) * g.module;
+        g.clearance = uniform(0.1, 0.4), g.fillet = uniform(0, 0.4);
+        return involute_gear(g, positive(), chance(0.5) ? 0.0 : uniform(-30, 30), chance(0.3));
+      }
+      case 16: {
+        RackProfile r;
+        r.module = positive(), r.teeth = integer(1, 12), r.pressure_angle = uniform(14, 25);
+        r.clearance = uniform(0.1, 0.3), r.height = (1.5 + uniform(0, 3)) * r.module;
+        return rack(r, positive());
       }
       default:
         return parametric_seashell(positive(), chance(0.3) ? 0.0 : uniform(0.05, 1));

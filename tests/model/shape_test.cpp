@@ -151,7 +151,7 @@ TEST(NodeKindTable, EveryKindHasOneEntry) {
     EXPECT_FALSE(k.name.empty());
     for (char ch : k.name) EXPECT_TRUE(std::islower(ch) || ch == '_') << k.name;
   }
-  EXPECT_EQ(all_kinds().size(), 39u);
+  EXPECT_EQ(all_kinds().size(), 41u);
 }
 
 TEST(NodeKindTable, FixedIds) {
@@ -163,6 +163,8 @@ TEST(NodeKindTable, FixedIds) {
   EXPECT_EQ(static_cast<int>(NodeKind::SuperEllipticUnion), 40);
   EXPECT_EQ(static_cast<int>(NodeKind::Translate), 50);
   EXPECT_EQ(static_cast<int>(NodeKind::HelicalSweep), 64);
+  EXPECT_EQ(static_cast<int>(NodeKind::InvoluteGear), 70);
+  EXPECT_EQ(static_cast<int>(NodeKind::Rack), 71);
 }
 
 TEST(NodeKindTable, ArityAndFormulasMatchBuiltShapes) {
@@ -200,6 +202,8 @@ TEST(NodeKindTable, ArityAndFormulasMatchBuiltShapes) {
       offset(a, 1),
       shell(a, 0.1),
       helical_sweep(translate(a, 3, 0, 0), 3, 2),
+      involute_gear(GearProfile{}, 5, 10, true),
+      rack(RackProfile{}, 4),
   };
   for (const Shape& s : shapes) {
     const NodeKindInfo& k = info(s.kind());

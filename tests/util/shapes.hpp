@@ -162,6 +162,12 @@ inline std::vector<CatalogueShape> composite_catalogue() {
   c.push_back({"shell", shell(sphere(3), 0.5), region(4)});
   c.push_back({"helical_sweep", helical_sweep(translate(sphere(0.5), 3, 0, 0), 2, 3),
                region({-4, -4, -1}, {4, 4, 7})});
+  c.push_back({"involute_gear_spur", involute_gear(GearProfile{.teeth = 12}, 3),
+               region({-8, -8, -1}, {8, 8, 4})});
+  c.push_back({"involute_gear_herringbone",
+               involute_gear(GearProfile{.module = 0.8, .teeth = 15, .shift = 0.2}, 4, 20, true),
+               region({-8, -8, -1}, {8, 8, 5})});
+  c.push_back({"rack", rack(RackProfile{.teeth = 4}, 3), region({-1, -1, -1}, {14, 7.5, 4})});
   return c;
 }
 

@@ -6,6 +6,8 @@
 #include "frep/model/booleans.hpp"
 #include "frep/model/expr.hpp"
 #include "frep/model/formula.hpp"
+#include "frep/model/gear.hpp"
+#include "frep/model/gear_geometry.hpp"
 #include "frep/model/modifiers.hpp"
 #include "frep/model/node_kind.hpp"
 #include "frep/model/parametric.hpp"

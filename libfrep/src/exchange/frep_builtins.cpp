@@ -404,6 +404,46 @@ std::vector<Callable> make_callables() {
   add(NodeKind::HelicalSweep,
       {.children = {{"profile", SlotType::Shape}},
        .build = [](const Bound& b) { return helical_sweep(b.shapes[0], b["pitch"], b["turns"]); }});
+  {
+    // Defaults from the profile structs, so they are stated once.
+    const model::GearProfile g;
+    const model::RackProfile r;
+    add(NodeKind::InvoluteGear,
+        {.flags = {"herringbone"},
+         .defaults = {{"module", g.module},
+                      {"teeth", g.teeth},
+                      {"pressure_angle", g.pressure_angle},
+                      {"shift", g.shift},
+                      {"backlash", g.backlash},
+                      {"clearance", g.clearance},
+                      {"thickness", 6},
+                      {"helix_angle", 0},
+                      {"herringbone", 0},
+                      {"fillet", g.fillet}},
+         .build = [](const Bound& b) {
+           const model::GearProfile p{b["module"],         whole(b, "involute_gear", "teeth"),
+                                      b["pressure_angle"], b["shift"],
+                                      b["backlash"],       b["clearance"],
+                                      b["fillet"]};
+           return involute_gear(p, b["thickness"], b["helix_angle"], b["herringbone"] != 0);
+         }});
+    add(NodeKind::Rack, {.defaults = {{"module", r.module},
+                                      {"teeth", r.teeth},
+                                      {"pressure_angle", r.pressure_angle},
+                                      {"backlash", r.backlash},
+                                      {"clearance", r.clearance},
+                                      {"thickness", 6},
+                                      {"height", r.height},
+                                      {"fillet", r.fillet}},
+                         .build = [](const Bound& b) {
+                           const model::RackProfile p{
+                               b["module"],         whole(b, "rack", "teeth"),
+                               b["pressure_angle"], b["backlash"],
+                               b["clearance"],      b["height"],
+                               b["fillet"]};
+                           return rack(p, b["thickness"]);
+                         }});
+  }
 
   // Aliases: convenient spellings the writer never uses.
   const Slot a{"a", SlotType::Shape}, bb{"b", SlotType::Shape}, shape{"shape", SlotType::Shape};

@@ -36,7 +36,8 @@ PartRegistry make_builtin() {
     d.name = p.name;
     d.description = p.description;
     for (const parts::Parameter& q : p.params)
-      d.params.push_back({q.name, q.default_value, q.default_value, q.lo, q.hi, q.unit, q.doc, {}});
+      d.params.push_back(
+          {q.name, q.default_value, q.default_value, q.lo, q.hi, q.unit, q.doc, {}, q.integer});
     const parts::Part* part = &p;  // the catalogue lives as long as the program
     d.build = [part](const std::map<std::string, double>& v) { return parts::build(*part, v); };
     r.add(std::move(d));

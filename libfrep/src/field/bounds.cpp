@@ -7,6 +7,7 @@
 
 #include "frep/field/interval_eval.hpp"
 #include "frep/field/tape.hpp"
+#include "frep/model/gear.hpp"
 #include "frep/model/parametric.hpp"
 #include "frep/model/transforms.hpp"
 
@@ -188,6 +189,15 @@ Box3 bounds(const Shape& s) {
       if (b.is_empty() || !b.is_bounded()) return b.is_empty() ? b : Box3::infinite();
       const double r = std::max(std::abs(b.lo.x()), std::abs(b.hi.x()));
       return {Vec3(-r, -r, b.lo.z()), Vec3(r, r, b.hi.z() + P[0] * P[1])};
+    }
+    case NodeKind::InvoluteGear: {
+      // The fillet only fills corners below the tip circle.
+      const double r = model::gear_dimensions(model::gear_profile(s)).tip_radius;
+      return {Vec3(-r, -r, 0), Vec3(r, r, s.param("thickness"))};
+    }
+    case NodeKind::Rack: {
+      const model::RackDimensions d = model::rack_dimensions(model::rack_profile(s));
+      return {Vec3(0, 0, 0), Vec3(d.length, d.tip_line, s.param("thickness"))};
     }
   }
   return Box3::infinite();

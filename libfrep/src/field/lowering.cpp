@@ -19,6 +19,7 @@
 #include "frep/model/parametric.hpp"
 #include "frep/model/patterns.hpp"
 #include "frep/model/transforms.hpp"
+#include "lower_gear.hpp"
 #include "scalar_ops.hpp"
 
 namespace frep::field {
@@ -393,6 +394,10 @@ class Lowering {
       }
       case NodeKind::HelicalSweep:
         return helical_sweep(s, p);
+      case NodeKind::InvoluteGear:
+      case NodeKind::Rack:
+        // The memo is keyed by formula node addresses: the formula must outlive the lowering.
+        return formula(kept_.emplace_back(detail::gear_field(s)), p, false);
     }
     throw Error(ErrorCode::Unsupported, "shape",
                 "compile: no lowering for node kind " + std::string(s.kind_name()));
@@ -621,6 +626,7 @@ class Lowering {
   std::map<std::tuple<Op, Reg, Reg, Reg, double>, Reg> cse_;
   std::map<std::tuple<const model::Node*, Reg, Reg, Reg>, Reg> shape_memo_;
   std::map<std::tuple<const void*, Reg, Reg, Reg>, Reg> expr_memo_;
+  std::vector<model::Expr> kept_;  // formulas made during the lowering (gear kinds)
 };
 
 }  // namespace

@@ -43,6 +43,10 @@ constexpr P kLinear[] = {"n", "dx", "dy", "dz"};
 constexpr P kOffset[] = {"d"};
 constexpr P kShell[] = {"t"};
 constexpr P kHelix[] = {"pitch", "turns"};
+constexpr P kGear[] = {"module",    "teeth",     "pressure_angle", "shift",       "backlash",
+                       "clearance", "thickness", "helix_angle",    "herringbone", "fillet"};
+constexpr P kRack[] = {"module",    "teeth",     "pressure_angle", "backlash",
+                       "clearance", "thickness", "height",         "fillet"};
 
 constexpr std::span<const P> none() {
   return std::span<const P>(kNone, 0);
@@ -89,6 +93,8 @@ const NodeKindInfo kTable[] = {
     {NodeKind::Offset, "offset", kOffset, Arity::One, 0},
     {NodeKind::Shell, "shell", kShell, Arity::One, 0},
     {NodeKind::HelicalSweep, "helical_sweep", kHelix, Arity::One, 0},
+    {NodeKind::InvoluteGear, "involute_gear", kGear, Arity::Leaf, 0},
+    {NodeKind::Rack, "rack", kRack, Arity::Leaf, 0},
 };
 
 }  // namespace

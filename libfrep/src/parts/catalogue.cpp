@@ -12,6 +12,12 @@ std::vector<Part> make_catalogue() {
     for (auto& p : family) all.push_back(std::move(p));
   };
   // One line per family:
+  append(ball_bearing_parts());
+  append(spring_parts());
+  append(roller_chain_parts());
+  append(rivet_parts());
+  append(corkscrew_parts());
+  append(gear_parts());
   (void)append;
   return all;
 }

@@ -10,4 +10,17 @@ namespace frep::parts {
 
 // Add a family here and one line to catalogue.cpp.
 
+/// ball_bearing (ball_bearing.cpp).
+std::vector<Part> ball_bearing_parts();
+/// compression_spring (spring.cpp).
+std::vector<Part> spring_parts();
+/// roller_chain, sprocket (roller_chain.cpp).
+std::vector<Part> roller_chain_parts();
+/// rivet (rivet.cpp).
+std::vector<Part> rivet_parts();
+/// corkscrew (corkscrew.cpp).
+std::vector<Part> corkscrew_parts();
+/// spur_gear, helical_gear, herringbone_gear, rack, hex_bolt, hex_nut (gears.cpp).
+std::vector<Part> gear_parts();
+
 }  // namespace frep::parts

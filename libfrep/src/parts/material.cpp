@@ -48,6 +48,9 @@ const MaterialProperty kProperties[] = {
 //  - POM (acetal copolymer), PA6 (dry as moulded), PTFE (virgin): ISO 527 / ISO 11359 values of
 //    typical supplier data sheets (tensile stress at yield as the yield stress);
 //  - rubber (natural rubber, about 60 Shore A): E from Gent's hardness relation, ν close to 0.5.
+//  - bearing steel 100Cr6: EN ISO 683-17 (grade), SKF / Schaeffler material data (ρ, E, ν, α);
+//    the yield stress is the compressive Rp0.2 of the hardened steel;
+//  - silicon nitride: ASTM F2094 and bearing-ball makers' data sheets (ρ, E, ν, α).
 // Damping ratios are order-of-magnitude material values (loss factor η ≈ 2ζ, as tabulated by
 // Cremer, Heckl & Petersson, "Structure-Borne Sound"); measure them for dynamic analyses.
 // Hardening of the metals is the common bilinear assumption E / 100 (EN 1993-1-5 annex C);
@@ -114,6 +117,26 @@ std::vector<Material> make_table() {
                880e6,
                1.138e9,
                {0.60, 0.58, 0.55}});
+  t.push_back({"bearing_steel",
+               "through-hardened bearing steel 100Cr6 (EN ISO 683-17, AISI 52100), about 62 HRC",
+               7810,
+               210e9,
+               0.30,
+               0.0005,
+               11.9e-6,
+               2000e6,
+               2.1e9,
+               {0.62, 0.64, 0.68}});
+  t.push_back({"silicon_nitride",
+               "silicon nitride Si3N4, bearing grade (ASTM F2094 class I); brittle",
+               3200,
+               310e9,
+               0.27,
+               0.0002,
+               3.2e-6,
+               std::nullopt,
+               std::nullopt,
+               {0.20, 0.21, 0.23}});
   t.push_back({"pom",
                "polyoxymethylene (acetal copolymer, POM-C)",
                1410,

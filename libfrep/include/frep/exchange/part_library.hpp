@@ -26,9 +26,10 @@ struct PartParameter {
   double default_value = 0;  ///< the value the part declares
   double lo = -std::numeric_limits<double>::infinity();  ///< valid range, inclusive
   double hi = std::numeric_limits<double>::infinity();
-  std::string unit;   ///< e.g. "mm", "deg"; empty when not stated
-  std::string doc;    ///< one line; empty when not stated
-  std::string where;  ///< "file:line:col" of the declaration, empty for built-in parts
+  std::string unit;      ///< e.g. "mm", "deg"; empty when not stated
+  std::string doc;       ///< one line; empty when not stated
+  std::string where;     ///< "file:line:col" of the declaration, empty for built-in parts
+  bool integer = false;  ///< a count (teeth, balls): the value must be a whole number
 
   bool has_range() const {
     return lo > -std::numeric_limits<double>::infinity() ||

@@ -57,6 +57,9 @@ enum class NodeKind : std::uint16_t {
   Offset = 62,
   Shell = 63,
   HelicalSweep = 64,
+  // exact mechanical elements (exporters build them natively; see gear.hpp)
+  InvoluteGear = 70,
+  Rack = 71,
 };
 
 /// How many children a kind takes.

@@ -60,8 +60,9 @@ void set_property(Material& m, const MaterialProperty& p, double value);
 /// "material pom: poisson = 0.7 is out of range; valid: -1 < poisson < 0.5".
 void validate(const Material& m);
 
-/// The built-in table (steel, stainless_steel, aluminium_6061, brass, bronze, titanium, pom,
-/// nylon6, ptfe, rubber); room-temperature handbook values, sources in material.cpp.
+/// The built-in table (steel, stainless_steel, aluminium_6061, brass, bronze, titanium,
+/// bearing_steel, silicon_nitride, pom, nylon6, ptfe, rubber); room-temperature handbook values,
+/// sources in material.cpp.
 std::span<const Material> builtin_materials();
 
 /// The built-in material called `name`, or nullptr.

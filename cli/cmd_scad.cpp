@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: MIT
+// `frep export <model> -o FILE.scad`: the export command when it writes an OpenSCAD library.
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "commands.hpp"
+#include "frep/error.hpp"
+#include "frep/openscad/scad_writer.hpp"
+#include "model_source.hpp"
+
+namespace frep::cli {
+namespace {
+
+constexpr const char* kScadHelp =
+    "usage: frep export <model> -o <file.scad> [-p name=value]... [--scad-mode native|mesh|auto]\n"
+    "                   [--scad-top-level] [--resolution MM] [--threads N]\n"
+    "\n"
+    "Writes <model> as an OpenSCAD library: a module frep_<body>() per body (native OpenSCAD\n"
+    "where the model is exact: spheres, boxes, cylinders, cones, tori, transforms, booleans,\n"
+    "arrays; a validated polyhedron for the rest) and a function frep_<body>_mesh() returning\n"
+    "[points, faces] for each polyhedron. `use <file.scad>` or `include <file.scad>` it.\n"
+    "\n"
+    "options:\n"
+    "  -o, --output FILE    the .scad file to write (required)\n"
+    "  -p, --param N=V      set the model's parameter N to V (repeatable)\n"
+    "  --scad-mode M        native (refuse anything else), mesh (one polyhedron per body) or\n"
+    "                       auto (default: native where exact, polyhedra elsewhere)\n"
+    "  --scad-top-level     also call every module at the top level (a file that renders)\n"
+    "  --resolution MM      mesh cell size in mm, > 0 (default: about 20000 triangles per "
+    "mesh)\n"
+    "  --threads N          meshing threads, >= 1 (default: every core)\n"
+    "  -h, --help           show this help\n";
+
+bool ends_with_scad(std::string path) {
+  std::transform(path.begin(), path.end(), path.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return path.size() > 5 && path.ends_with(".scad");
+}
+
+}  // namespace
+
+bool is_scad_export(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if ((a == "-o" || a == "--output") && i + 1 < argc) return ends_with_scad(argv[i + 1]);
+    for (std::string_view opt : {"-o=", "--output="})
+      if (a.starts_with(opt)) return ends_with_scad(std::string(a.substr(opt.size())));
+  }
+  return false;
+}
+
+int run_export_scad(Args& args) {
+  std::optional<std::string> model, output;
+  std::vector<std::string> overrides;
+  openscad::ScadOptions options;
+  while (!args.done()) {
+    std::string v;
+    if (is_help(args.peek())) {
+      std::fputs(kScadHelp, stdout);
+      return 0;
+    }
+    if (args.option("--output", v, "-o")) {
+      output = v;
+    } else if (args.option("--param", v, "-p")) {
+      overrides.push_back(v);
+    } else if (args.option("--resolution", v)) {
+      options.resolution = parse_resolution(v);
+    } else if (args.option("--threads", v)) {
+      options.threads = parse_threads(v);
+    } else if (args.option("--scad-mode", v)) {
+      try {
+        options.mode = openscad::parse_mode(v);
+      } catch (const Error& e) {
+        throw UsageError{e.what()};
+      }
+    } else if (args.peek() == "--scad-top-level") {
+      options.top_level_call = true;
+      args.next();
+    } else if (args.peek() == "--progress") {
+      args.next();  // accepted as for mesh output; the meshes here are small
+    } else if (args.peek().size() > 1 && args.peek()[0] == '-') {
+      unknown_option("export", args.peek());
+    } else if (!model) {
+      model = args.next();
+    } else {
+      throw UsageError{"export takes one model, got '" + *model + "' and '" + args.peek() + "'"};
+    }
+  }
+  if (!model) throw UsageError{"export needs a model; see 'frep export --help'"};
+  if (!output) throw UsageError{"export needs an output file: -o <file>; see 'frep export --help'"};
+  const exchange::FrepFile file = resolve_model(*model, overrides);
+  const std::filesystem::path parent = std::filesystem::absolute(*output).parent_path();
+  if (!std::filesystem::is_directory(parent))
+    throw Error(ErrorCode::Io, *output,
+                "cannot write '" + *output + "': no folder '" + parent.string() + "'");
+
+  const auto start = std::chrono::steady_clock::now();
+  options.generator = "frep export " + *model;
+  for (const auto& o : overrides) options.generator += " -p " + o;
+  if (options.mode != openscad::ScadMode::Auto)
+    options.generator += " --scad-mode " + std::string(openscad::mode_name(options.mode));
+  if (options.resolution > 0) options.generator += " --resolution " + format_g(options.resolution);
+  if (options.top_level_call) options.generator += " --scad-top-level";
+  openscad::ScadReport report;
+  openscad::write_scad_file(*output, openscad::from_frep_file(file), options, &report);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::string bodies;
+  for (const auto& b : report.bodies) {
+    bodies += bodies.empty() ? "" : "; ";
+    bodies += "frep_" + b.identifier + "(): " + std::to_string(b.native_nodes) + " native nodes";
+    if (b.meshes > 0)
+      bodies += ", " + std::to_string(b.meshes) + (b.meshes == 1 ? " polyhedron" : " polyhedra") +
+                " of " + std::to_string(b.triangles) + " triangles";
+  }
+  std::printf("wrote %s: %s, %.2f s\n", output->c_str(), bodies.c_str(), seconds);
+  return 0;
+}
+
+}  // namespace frep::cli

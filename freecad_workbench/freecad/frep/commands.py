@@ -1,0 +1,174 @@
+# SPDX-License-Identifier: MIT
+"""The workbench's commands: one per catalogue part (generated from frep.parts()), a formula
+shape, booleans and blends of two frep features, and export. ``Activated`` goes through
+``Gui.doCommand`` so every action replays as a macro; the work itself is in feature.py."""
+
+import FreeCAD as App
+import FreeCADGui as Gui
+
+import frep
+
+from freecad.frep import feature, icon
+
+# Commands registered by register(), by group (command names).
+_registered = {}
+
+
+def _ensure_document():
+    if App.ActiveDocument is None:
+        Gui.doCommand("App.newDocument()")
+
+
+def _frep_selection():
+    return [o for o in Gui.Selection.getSelection() if feature.is_frep_feature(o)]
+
+
+class PartCommand:
+    """Adds a catalogue part feature with its default parameters."""
+
+    def __init__(self, spec):
+        self.name = spec["name"]
+        self.spec = spec
+
+    def GetResources(self):
+        return {
+            "Pixmap": icon("part"),
+            "MenuText": feature.part_title(self.name),
+            "ToolTip": "%s (%d parameters)" % (self.spec["description"], len(self.spec["params"])),
+        }
+
+    def IsActive(self):
+        return True
+
+    def Activated(self):
+        _ensure_document()
+        Gui.doCommand("import freecad.frep")
+        Gui.doCommand("obj = freecad.frep.make(App.ActiveDocument, %r)" % self.name)
+        Gui.doCommand("App.ActiveDocument.recompute()")
+        Gui.doCommand("Gui.SendMsgToActiveView('ViewFit')")
+
+
+class FormulaCommand:
+    """Adds a formula shape and opens its .frep text in a task panel."""
+
+    def GetResources(self):
+        return {
+            "Pixmap": icon("formula"),
+            "MenuText": "Formula shape",
+            "ToolTip": "A shape from .frep text (formulas, primitives, blends), edited with "
+                       "syntax errors shown inline",
+        }
+
+    def IsActive(self):
+        return True
+
+    def Activated(self):
+        _ensure_document()
+        Gui.doCommand("import freecad.frep")
+        Gui.doCommand("obj = freecad.frep.make_formula(App.ActiveDocument)")
+        Gui.doCommand("App.ActiveDocument.recompute()")
+        Gui.doCommand("import freecad.frep.taskpanel")
+        Gui.doCommand("Gui.Control.showDialog(freecad.frep.taskpanel.FormulaPanel(obj))")
+
+
+class BooleanCommand:
+    """Combines the frep models of two selected frep features."""
+
+    def __init__(self, operation):
+        self.operation = operation
+
+    def GetResources(self):
+        _, blend = feature.OPERATIONS[self.operation]
+        kind = "blend" if blend else "boolean"
+        return {
+            "Pixmap": icon("boolean"),
+            "MenuText": "frep %s" % feature.part_title(
+                "".join("_" + c.lower() if c.isupper() else c for c in self.operation)[1:]),
+            "ToolTip": "The %s %s of two selected frep features (of their F-rep models, so "
+                       "blends stay exact to the formulas)" % (kind, self.operation),
+        }
+
+    def IsActive(self):
+        return App.ActiveDocument is not None
+
+    def Activated(self):
+        sel = _frep_selection()
+        if len(sel) != 2:
+            App.Console.PrintWarning(
+                "frep %s: select two frep features (got %d)\n" % (self.operation, len(sel)))
+            return
+        Gui.doCommand("import freecad.frep")
+        Gui.doCommand(
+            "obj = freecad.frep.make_boolean(App.ActiveDocument, %r, App.ActiveDocument.%s, "
+            "App.ActiveDocument.%s)" % (self.operation, sel[0].Name, sel[1].Name))
+        Gui.doCommand("App.ActiveDocument.recompute()")
+
+
+EXPORT_FILTERS = [
+    ("STEP", "*.step *.stp"),
+    ("STL", "*.stl"),
+    ("3MF", "*.3mf"),
+    ("OpenSCAD", "*.scad"),
+    ("OBJ", "*.obj"),
+    ("frep text", "*.frep"),
+]
+
+
+class ExportCommand:
+    """Writes the selected frep features (or all of them) to STEP, STL, 3MF or OpenSCAD."""
+
+    def GetResources(self):
+        return {
+            "Pixmap": icon("export"),
+            "MenuText": "Export frep bodies...",
+            "ToolTip": "Export the selected frep features (all when none is selected) to STEP "
+                       "(exact where analytic), STL, 3MF (one object per body) or OpenSCAD",
+        }
+
+    def IsActive(self):
+        return App.ActiveDocument is not None
+
+    def Activated(self):
+        from PySide import QtGui
+
+        objects = _frep_selection() or [
+            o for o in App.ActiveDocument.Objects if feature.is_frep_feature(o)]
+        if not objects:
+            App.Console.PrintWarning("frep export: the document has no frep feature\n")
+            return
+        formats = set(frep.export_formats())
+        filters = [f for f in EXPORT_FILTERS
+                   if any(ext[1:] in formats for ext in f[1].split())]
+        dialog = QtGui.QFileDialog(Gui.getMainWindow(), "Export frep bodies")
+        dialog.setOption(QtGui.QFileDialog.DontUseNativeDialog, True)
+        dialog.setAcceptMode(QtGui.QFileDialog.AcceptSave)
+        dialog.setNameFilters(["%s (%s)" % f for f in filters])
+        if not dialog.exec_():
+            return
+        path = dialog.selectedFiles()[0]
+        if "." not in path.rsplit("/", 1)[-1]:
+            path += dialog.selectedNameFilter().split("*")[1].split()[0].rstrip(")")
+        names = ", ".join("App.ActiveDocument.%s" % o.Name for o in objects)
+        Gui.doCommand("import freecad.frep")
+        Gui.doCommand("freecad.frep.export([%s], %r)" % (names, path))
+        App.Console.PrintMessage("frep: wrote %s\n" % path)
+
+
+def register():
+    """Registers every command once; returns the command names by group."""
+    if _registered:
+        return _registered
+    groups = {"parts": [], "samples": [], "tools": [], "booleans": []}
+    for spec in frep.parts():
+        name = "Frep_Part_" + spec["name"]
+        Gui.addCommand(name, PartCommand(spec))
+        groups["parts" if spec["catalogue"] else "samples"].append(name)
+    Gui.addCommand("Frep_Formula", FormulaCommand())
+    Gui.addCommand("Frep_Export", ExportCommand())
+    groups["tools"] = ["Frep_Formula", "Frep_Export"]
+    for op in feature.OPERATIONS:
+        name = "Frep_Boolean_" + op
+        Gui.addCommand(name, BooleanCommand(op))
+        groups["booleans"].append(name)
+    _registered.update(groups)
+    return _registered

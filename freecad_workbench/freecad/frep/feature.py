@@ -1,0 +1,605 @@
+# SPDX-License-Identifier: MIT
+"""The parametric frep features: a catalogue part, a .frep formula shape, and a boolean or
+blend of two frep features. One rebuild path (``FeatureBase.execute``): the feature's frep
+bodies (``model_bodies``) become an exact BRep solid where the model is analytic and a
+decimated mesh solid elsewhere. Proxy state is JSON-safe so documents save and reopen on
+FreeCAD 0.20 (``__getstate__``) and 1.0 (``dumps``)."""
+
+import FreeCAD as App
+import Part
+
+import frep  # the compiled module (libfrep), installed next to this package
+
+from . import icon
+
+VERSION = 1
+
+# Property names FreeCAD or this module already use; a part parameter of such a name gets a
+# "Param" suffix.
+_RESERVED = {
+    "Label", "Label2", "Placement", "Shape", "Proxy", "ExpressionEngine", "Visibility",
+    "Resolution", "FaceBudget", "Material", "Density", "Mass", "Volume", "Error", "FrepPart",
+    "ShapeMode", "Text", "Base", "Tool", "Operation", "Radius", "Exponent",
+}
+
+MATERIAL_DEFAULT = "Part default"
+
+# Boolean and blend operations of BooleanFeature: name -> (frep function, takes a radius).
+OPERATIONS = {
+    "Union": (lambda a, b, r: a | b, False),
+    "Intersection": (lambda a, b, r: a & b, False),
+    "Difference": (lambda a, b, r: a - b, False),
+    "RoundUnion": (lambda a, b, r: frep.round_union(a, b, r), True),
+    "RoundIntersection": (lambda a, b, r: frep.round_intersection(a, b, r), True),
+    "RoundDifference": (lambda a, b, r: frep.round_difference(a, b, r), True),
+    "SuperEllipticUnion": (lambda a, b, r: frep.super_elliptic_union(a, b, r, r, 2.0), True),
+    "DisplacementUnion": (lambda a, b, r: frep.displacement_union(a, b, r, 2 * r, 2 * r), True),
+}
+
+_GROUP_FREP = "frep"
+_BIG = 1e12  # stands for an unbounded side of a parameter range
+_INT_MAX = 2**31 - 1
+
+
+def camel(name):
+    """The FreeCAD property name of a snake_case parameter: pressure_angle -> PressureAngle."""
+    prop = "".join(w[:1].upper() + w[1:] for w in name.split("_") if w)
+    return prop + "Param" if prop in _RESERVED else prop
+
+
+def param_properties(spec):
+    """(parameter dict, property name) for every parameter of a part spec. Names that would
+    collide in CamelCase (a bearing's d and D) keep their own spelling."""
+    names = [camel(p["name"]) for p in spec["params"]]
+    out = []
+    for p, prop in zip(spec["params"], names):
+        if names.count(prop) > 1:
+            prop = p["name"] if p["name"][:1].isalpha() else prop + "_" + p["name"]
+        out.append((p, prop))
+    return out
+
+
+def property_name(spec, param_name):
+    """The property of the parameter ``param_name`` of a part spec."""
+    for p, prop in param_properties(spec):
+        if p["name"] == param_name:
+            return prop
+    raise ValueError("part %s has no parameter '%s'" % (spec["name"], param_name))
+
+
+_spec_cache = {}
+
+
+def part_spec(name):
+    """The frep.parts() entry of the part ``name``; ValueError naming the valid ones."""
+    if not _spec_cache:
+        for p in frep.parts():
+            _spec_cache[p["name"]] = p
+    if name not in _spec_cache:
+        raise ValueError("unknown part '%s'; valid: %s" % (name, ", ".join(sorted(_spec_cache))))
+    return _spec_cache[name]
+
+
+def part_title(name):
+    """A menu title for a part name: ball_bearing -> Ball bearing."""
+    return name.replace("_", " ").capitalize()
+
+
+def _finite(x, default):
+    return x if abs(x) < _BIG else default
+
+
+def _param_doc(p):
+    unit = (" " + p["unit"]) if p["unit"] else ""
+    lo = "-inf" if p["lo"] <= -_BIG else "%g" % p["lo"]
+    hi = "inf" if p["hi"] >= _BIG else "%g" % p["hi"]
+    return "%s (%s: [%s, %s]%s)" % (p["doc"], p["name"], lo, hi, unit)
+
+
+def add_param_property(obj, p, prop, group):
+    """Adds the unit-typed property ``prop`` of the part parameter ``p`` (a frep.parts() dict)."""
+    if prop in obj.PropertiesList:
+        return prop
+    doc = _param_doc(p)
+    if p["integer"]:
+        obj.addProperty("App::PropertyIntegerConstraint", prop, group, doc)
+        lo = int(max(_finite(p["lo"], -_INT_MAX), -_INT_MAX))
+        hi = int(min(_finite(p["hi"], _INT_MAX), _INT_MAX))
+        setattr(obj, prop, (int(p["default"]), lo, hi, 1))
+    elif p["unit"] == "mm":
+        # Length refuses negative values; a parameter that may be negative is a Distance.
+        kind = "App::PropertyLength" if p["lo"] >= 0 else "App::PropertyDistance"
+        obj.addProperty(kind, prop, group, doc)
+        setattr(obj, prop, p["default"])
+    elif p["unit"] == "deg":
+        obj.addProperty("App::PropertyAngle", prop, group, doc)
+        setattr(obj, prop, p["default"])
+    else:
+        obj.addProperty("App::PropertyFloatConstraint", prop, group, doc)
+        lo = _finite(p["lo"], -_BIG)
+        hi = _finite(p["hi"], _BIG)
+        step = (hi - lo) / 100.0 if hi - lo < _BIG else 0.1
+        setattr(obj, prop, (float(p["default"]), float(lo), float(hi), step if step > 0 else 0.1))
+    return prop
+
+
+def property_value(obj, prop):
+    """A property's value as a plain number (mm, degrees, counts)."""
+    v = getattr(obj, prop)
+    return float(v.Value) if hasattr(v, "Value") else float(v)
+
+
+def placement_rows(placement):
+    """The 4x4 matrix rows of a FreeCAD placement (mm)."""
+    m = placement.toMatrix()
+    return [
+        [m.A11, m.A12, m.A13, m.A14],
+        [m.A21, m.A22, m.A23, m.A24],
+        [m.A31, m.A32, m.A33, m.A34],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+
+
+def placed_bodies(obj):
+    """The frep bodies of a frep feature, moved by the feature's Placement."""
+    bodies = obj.Proxy.model_bodies(obj)
+    if obj.Placement.isIdentity():
+        return bodies
+    rows = placement_rows(obj.Placement)
+    return [frep.Body(b.name, frep.affine(b.shape, rows), b.material) for b in bodies]
+
+
+def is_frep_feature(obj):
+    """True for a feature made by this workbench."""
+    return obj is not None and isinstance(getattr(obj, "Proxy", None), FeatureBase)
+
+
+def _solids_from_mesh(vertices, triangles):
+    """A solid of planar faces from a closed (vertices, triangles) mesh."""
+    import Mesh
+
+    # The list-of-triangles form: FreeCAD 0.20 crashes on Mesh.Mesh((points, facets)).
+    pts = [tuple(float(c) for c in p) for p in vertices]
+    mesh = Mesh.Mesh([[pts[a], pts[b], pts[c]] for a, b, c in triangles.tolist()])
+    sewn = Part.Shape()
+    sewn.makeShapeFromMesh(mesh.Topology, 0.01, True)
+    solids = [Part.Solid(shell) for shell in sewn.Shells]
+    for solid in solids:
+        if solid.Volume < 0:
+            solid.reverse()
+    return solids
+
+
+SHAPE_MODES = ["Auto", "Exact", "Mesh"]
+
+
+def body_solids(bodies, resolution, face_budget, mode="Auto"):
+    """One list of Part solids per body: the exact or mesh-based BRep from libfrep when the
+    module has it, else a decimated mesh solid within the face budget."""
+    if hasattr(frep, "to_brep"):
+        out = []
+        for b in frep.to_brep(bodies, mode=mode.lower(), face_budget=face_budget,
+                              resolution=resolution):
+            shape = Part.Shape()
+            shape.importBrepFromString(b["brep"], False)
+            if not shape.Solids:
+                raise RuntimeError("body %s: the BRep has no solid" % b["name"])
+            out.append(list(shape.Solids))
+        return out
+    # Sewing in OCCT costs about 0.5 ms a face: keep this fallback's budget small. The face
+    # budget is met by meshing coarser (triangles go as 1/cell^2), which keeps the mesher's
+    # certified (closed, manifold, intersection-free) output; decimation is much slower.
+    per_body = max(100, min(face_budget, 2000) // max(1, len(bodies)))
+    out = []
+    for b in bodies:
+        v, t = frep.mesh(b.shape, resolution=resolution)
+        cell = resolution
+        for _ in range(2):
+            if len(t) <= per_body or cell <= 0:
+                break
+            cell *= (len(t) / float(per_body)) ** 0.5
+            try:
+                v, t = frep.mesh(b.shape, resolution=cell)
+            except ValueError:  # too coarse to see a thin part: keep the finer mesh
+                break
+        out.append(_solids_from_mesh(v, t))
+    return out
+
+
+PREFERENCES = "User parameter:BaseApp/Preferences/Mod/frep"
+
+
+def preferences():
+    """The workbench's preferences: AutoResolutionDivisions (a Resolution of 0 meshes at the
+    part's largest side over this many cells; default 100), FaceBudget and DefaultShapeMode
+    (Auto, Exact or Mesh) of new features."""
+    return App.ParamGet(PREFERENCES)
+
+
+def effective_resolution(obj, bodies):
+    """The feature's Resolution, or for 0 the part's largest side / AutoResolutionDivisions."""
+    res = property_value(obj, "Resolution")
+    if res > 0:
+        return res
+    divisions = max(4, preferences().GetInt("AutoResolutionDivisions", 100))
+    lo, hi = frep.union(*[b.shape for b in bodies]).bounds()
+    size = max(h - l for l, h in zip(lo, hi))
+    return size / divisions if 0 < size < float("inf") else 0.0
+
+
+class FeatureBase:
+    """The proxy shared by every frep feature: the common properties and the rebuild path.
+    Subclasses implement ``model_bodies(obj)`` -> list of frep.Body."""
+
+    TYPE = "base"
+
+    def __init__(self, obj):
+        self.version = VERSION
+        obj.Proxy = self
+        self._add_common_properties(obj)
+
+    # -- properties -------------------------------------------------------------------------
+    def _add_common_properties(self, obj):
+        have = obj.PropertiesList
+        if "Resolution" not in have:
+            obj.addProperty("App::PropertyLength", "Resolution", _GROUP_FREP,
+                            "Mesher cell size for the mesh-based parts of the shape, mm "
+                            "(0: the part's size / AutoResolutionDivisions, default 100)")
+        if "FaceBudget" not in have:
+            obj.addProperty("App::PropertyIntegerConstraint", "FaceBudget", _GROUP_FREP,
+                            "Most planar faces the mesh-based parts of the shape may have")
+            budget = preferences().GetInt("FaceBudget", 5000) or 5000
+            obj.FaceBudget = (min(max(budget, 100), 200000), 100, 200000, 100)
+        if "ShapeMode" not in have:
+            obj.addProperty("App::PropertyEnumeration", "ShapeMode", _GROUP_FREP,
+                            "Auto: exact BRep where the model is analytic, a mesh-based solid "
+                            "elsewhere; Exact: refuse non-analytic models; Mesh: always a mesh")
+            obj.ShapeMode = SHAPE_MODES
+            default = preferences().GetString("DefaultShapeMode", "Auto")
+            obj.ShapeMode = default if default in SHAPE_MODES else "Auto"
+        if "Material" not in have:
+            obj.addProperty("App::PropertyEnumeration", "Material", _GROUP_FREP,
+                            "Material of every body (colour and density); '%s' keeps the "
+                            "part's own" % MATERIAL_DEFAULT)
+            obj.Material = [MATERIAL_DEFAULT] + [m.name for m in frep.materials()]
+            obj.Material = MATERIAL_DEFAULT
+        outputs = [
+            ("App::PropertyFloat", "Density", "Density of the material, kg/m^3 (output)"),
+            ("App::PropertyFloat", "Mass", "Mass of the bodies, kg (output)"),
+            ("App::PropertyFloat", "Volume", "Volume of the bodies, mm^3 (output)"),
+            ("App::PropertyString", "Error", "The last rebuild error; empty when it succeeded"),
+        ]
+        for kind, name, doc in outputs:
+            if name not in have:
+                obj.addProperty(kind, name, _GROUP_FREP, doc)
+                obj.setEditorMode(name, 1)  # read-only
+
+    # -- rebuild ----------------------------------------------------------------------------
+    def model_bodies(self, obj):
+        raise NotImplementedError
+
+    def bodies_with_material(self, obj):
+        bodies = self.model_bodies(obj)
+        name = getattr(obj, "Material", MATERIAL_DEFAULT)
+        if name and name != MATERIAL_DEFAULT:
+            mat = frep.material(name)
+            bodies = [frep.Body(b.name, b.shape, mat) for b in bodies]
+        return bodies
+
+    def execute(self, obj):
+        try:
+            bodies = self.bodies_with_material(obj)
+            resolution = effective_resolution(obj, bodies)
+            per_body = body_solids(bodies, resolution, int(obj.FaceBudget),
+                                   getattr(obj, "ShapeMode", "Auto"))
+        except Exception as e:  # a bad parameter: keep the last good shape, report the message
+            message = str(e)
+            obj.Error = message
+            App.Console.PrintError("%s: %s\n" % (obj.Label, message))
+            raise
+        solids = [s for group in per_body for s in group]
+        shape = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
+        obj.Shape = shape
+        mass = 0.0
+        volume = 0.0
+        density = 0.0
+        for b, group in zip(bodies, per_body):
+            v = sum(s.Volume for s in group)
+            volume += v
+            if b.material is not None:
+                mass += v * 1e-9 * b.material.density
+                density = density or b.material.density
+        obj.Volume = volume
+        obj.Mass = mass
+        obj.Density = density
+        obj.Error = ""
+        self._colors = [(b.material.color if b.material else None, sum(len(s.Faces) for s in g))
+                        for b, g in zip(bodies, per_body)]
+
+    def face_colors(self):
+        """(colour or None, face count) per body of the last rebuild, for the view provider."""
+        return getattr(self, "_colors", [])
+
+    def onDocumentRestored(self, obj):
+        self._add_common_properties(obj)
+
+    # -- persistence: JSON-safe state, both protocols ---------------------------------------
+    def _state(self):
+        return {"type": self.TYPE, "version": getattr(self, "version", VERSION)}
+
+    def _restore(self, state):
+        if isinstance(state, dict):
+            self.version = int(state.get("version", VERSION))
+        else:
+            self.version = VERSION
+
+    def __getstate__(self):
+        return self._state()
+
+    def __setstate__(self, state):
+        self._restore(state)
+
+    def dumps(self):
+        return self._state()
+
+    def loads(self, state):
+        self._restore(state)
+
+
+class PartFeature(FeatureBase):
+    """A catalogue part: one property per parameter, CamelCase and unit-typed."""
+
+    TYPE = "part"
+
+    def __init__(self, obj, part_name):
+        self.part_name = part_name
+        spec = part_spec(part_name)
+        obj.addProperty("App::PropertyString", "FrepPart", _GROUP_FREP, "The catalogue part")
+        obj.FrepPart = part_name
+        obj.setEditorMode("FrepPart", 1)
+        self._add_params(obj, spec)
+        super().__init__(obj)
+
+    @staticmethod
+    def _add_params(obj, spec):
+        group = part_title(spec["name"])
+        return [add_param_property(obj, p, prop, group) for p, prop in param_properties(spec)]
+
+    def values(self, obj):
+        """The part's parameter values from the properties (snake_case names)."""
+        spec = part_spec(self.part_name)
+        out = {}
+        for p, prop in param_properties(spec):
+            v = property_value(obj, prop)
+            out[p["name"]] = int(round(v)) if p["integer"] else v
+        return out
+
+    def model_bodies(self, obj):
+        return frep.part(self.part_name, **self.values(obj))
+
+    def onDocumentRestored(self, obj):
+        super().onDocumentRestored(obj)
+        if not getattr(self, "part_name", None):
+            self.part_name = obj.FrepPart
+        # A parameter the part gained since the file was saved gets its property (default).
+        added = [p for p in self._add_params(obj, part_spec(self.part_name))]
+        del added
+
+    def _state(self):
+        s = super()._state()
+        s["part"] = self.part_name
+        return s
+
+    def _restore(self, state):
+        super()._restore(state)
+        self.part_name = state.get("part", "") if isinstance(state, dict) else ""
+
+
+DEFAULT_FORMULA = """# a formula shape: any .frep text (see samples/README.md)
+param r = 8 in [1, 50]   # mm: ball radius
+export round_union(sphere(r), cylinder(r = r / 2, h = 2 * r), radius = 1) as "shape"
+"""
+
+
+def parse_formula(text):
+    """frep.parse of a formula text; a text without an ``export`` statement is one shape
+    expression (``sphere(5) | box(4, 4, 20)``)."""
+    import re
+
+    if not re.search(r"\bexport\b", text):
+        text = "export " + text.strip() + ' as "shape"'
+    return frep.parse(text, "<formula>", allow_files=False)
+
+
+class FormulaFeature(FeatureBase):
+    """A shape from .frep text (edited in a task panel that shows parse errors inline)."""
+
+    TYPE = "formula"
+
+    def __init__(self, obj, text=DEFAULT_FORMULA):
+        obj.addProperty("App::PropertyString", "Text", _GROUP_FREP, "The .frep text of the shape")
+        obj.Text = text
+        super().__init__(obj)
+
+    def model_bodies(self, obj):
+        return list(parse_formula(obj.Text).bodies)
+
+
+class BooleanFeature(FeatureBase):
+    """A boolean or blend of the frep models of two frep features (not of their BReps)."""
+
+    TYPE = "boolean"
+
+    def __init__(self, obj, operation="Union"):
+        obj.addProperty("App::PropertyLink", "Base", _GROUP_FREP, "The first frep feature")
+        obj.addProperty("App::PropertyLink", "Tool", _GROUP_FREP, "The second frep feature")
+        obj.addProperty("App::PropertyEnumeration", "Operation", _GROUP_FREP,
+                        "How the two models combine")
+        obj.Operation = list(OPERATIONS)
+        obj.Operation = operation
+        obj.addProperty("App::PropertyLength", "Radius", _GROUP_FREP,
+                        "Blend radius or reach, mm (blends only)")
+        obj.Radius = 1.0
+        super().__init__(obj)
+
+    def model_bodies(self, obj):
+        for link in ("Base", "Tool"):
+            if not is_frep_feature(getattr(obj, link)):
+                raise ValueError("%s: %s must be a frep feature" % (obj.Label, link))
+        a = placed_bodies(obj.Base)
+        b = placed_bodies(obj.Tool)
+        op, needs_radius = OPERATIONS[obj.Operation]
+        radius = property_value(obj, "Radius")
+        if needs_radius and radius <= 0:
+            raise ValueError("%s: Radius = %g is out of range; valid: Radius > 0" % (obj.Label, radius))
+        shape = op(frep.union(*[x.shape for x in a]), frep.union(*[x.shape for x in b]), radius)
+        return [frep.Body(obj.Operation.lower(), shape, a[0].material)]
+
+
+class ViewProviderFrep:
+    """View provider of frep features: icon, material colours per body, task panel editing."""
+
+    def __init__(self, vobj):
+        vobj.Proxy = self
+
+    def attach(self, vobj):
+        self.Object = vobj.Object
+
+    def getIcon(self):
+        proxy = getattr(getattr(self, "Object", None), "Proxy", None)
+        kind = getattr(proxy, "TYPE", "part")
+        return icon({"formula": "formula", "boolean": "boolean"}.get(kind, "part"))
+
+    def claimChildren(self):
+        obj = getattr(self, "Object", None)
+        if obj is not None and "Base" in obj.PropertiesList:
+            return [o for o in (obj.Base, obj.Tool) if o is not None]
+        return []
+
+    def updateData(self, obj, prop):
+        if prop != "Shape" or not is_frep_feature(obj):
+            return
+        colors = obj.Proxy.face_colors()
+        known = [c for c, _ in colors if c is not None]
+        if not known:
+            return
+        vobj = obj.ViewObject
+        if len(set(known)) == 1:
+            vobj.ShapeColor = tuple(known[0])
+            return
+        default = tuple(vobj.ShapeColor[:3])
+        diffuse = []
+        for c, n in colors:
+            diffuse += [tuple(c) if c is not None else default] * n
+        if len(diffuse) == len(obj.Shape.Faces):
+            vobj.DiffuseColor = diffuse
+
+    def onChanged(self, vobj, prop):
+        pass
+
+    def setEdit(self, vobj, mode=0):
+        if mode != 0 or getattr(vobj.Object.Proxy, "TYPE", "") != "formula":
+            return None
+        import FreeCADGui as Gui
+
+        from . import taskpanel
+
+        Gui.Control.showDialog(taskpanel.FormulaPanel(vobj.Object))
+        return True
+
+    def unsetEdit(self, vobj, mode=0):
+        return None
+
+    def doubleClicked(self, vobj):
+        if getattr(vobj.Object.Proxy, "TYPE", "") == "formula":
+            import FreeCADGui as Gui
+
+            Gui.ActiveDocument.setEdit(vobj.Object.Name, 0)
+            return True
+        return False
+
+    def __getstate__(self):
+        return None
+
+    def __setstate__(self, state):
+        return None
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
+
+
+def _new_object(doc, name):
+    obj = doc.addObject("Part::FeaturePython", name)
+    return obj
+
+
+def _attach_view(obj):
+    if App.GuiUp and obj.ViewObject is not None:
+        ViewProviderFrep(obj.ViewObject)
+
+
+def make_part(doc, part_name, **params):
+    """A PartFeature of ``part_name`` in ``doc`` with ``params`` (snake_case or CamelCase)."""
+    spec = part_spec(part_name)
+    obj = _new_object(doc, "".join(w.capitalize() for w in part_name.split("_")))
+    PartFeature(obj, part_name)
+    names = {p["name"]: prop for p, prop in param_properties(spec)}
+    props = set(names.values())
+    for key, value in params.items():
+        prop = names.get(key, key if key in props else None)
+        if prop is None:
+            doc.removeObject(obj.Name)
+            raise ValueError("part %s has no parameter '%s'; valid: %s"
+                             % (part_name, key, ", ".join(names) or "none"))
+        setattr(obj, prop, value)
+    _attach_view(obj)
+    return obj
+
+
+def make_formula(doc, text=DEFAULT_FORMULA, name="Formula"):
+    """A FormulaFeature in ``doc`` with the .frep ``text``."""
+    obj = _new_object(doc, name)
+    FormulaFeature(obj, text)
+    _attach_view(obj)
+    return obj
+
+
+def make_boolean(doc, operation, base, tool, radius=1.0, name=None):
+    """A BooleanFeature ``operation`` of the frep features ``base`` and ``tool``."""
+    if operation not in OPERATIONS:
+        raise ValueError("unknown operation '%s'; valid: %s" % (operation, ", ".join(OPERATIONS)))
+    for o in (base, tool):
+        if not is_frep_feature(o):
+            raise ValueError("%s is not a frep feature" % getattr(o, "Label", o))
+    obj = _new_object(doc, name or operation)
+    BooleanFeature(obj, operation)
+    obj.Base = base
+    obj.Tool = tool
+    obj.Radius = radius
+    _attach_view(obj)
+    if App.GuiUp:
+        for o in (base, tool):
+            if o.ViewObject is not None:
+                o.ViewObject.Visibility = False
+    return obj
+
+
+def export(objects, path, resolution=0.0):
+    """Writes the bodies of frep features (placed) to ``path``; see freecad.frep.export."""
+    bodies = []
+    for o in objects:
+        if not is_frep_feature(o):
+            raise ValueError("%s is not a frep feature" % getattr(o, "Label", o))
+        for b in placed_bodies(o):
+            mat = getattr(o, "Material", MATERIAL_DEFAULT)
+            m = b.material if mat == MATERIAL_DEFAULT else frep.material(mat)
+            name = b.name if len(objects) == 1 else "%s_%s" % (o.Name.lower(), b.name)
+            bodies.append(frep.Body(name, b.shape, m))
+    if not bodies:
+        raise ValueError("export: nothing to export")
+    if path.lower().endswith(".scad") and hasattr(frep, "write_openscad"):
+        return frep.write_openscad(path, bodies, resolution=resolution)
+    return frep.export(path, bodies, resolution=resolution)

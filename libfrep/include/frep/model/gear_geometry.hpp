@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: MIT
+// Pure 2D geometry of external involute spur gears and racks: the textbook radii and tooth
+// thickness, the involute flank in polar form, and the closed outline (true involute points,
+// root fillets, tip and root arcs) that the field lowering, the STEP writer (B-splines through
+// the flank points) and the OpenSCAD writer (polygon + linear_extrude) all share.
+//
+// Conventions. Lengths in mm, angles at the interface in degrees, inside in radians. A gear is
+// centred on the origin; tooth k is centred on the direction k · 2π/z (tooth 0 on +x). A rack
+// lies along +x from x = 0 to x = teeth · π·m, its back on y = 0, its pitch line on y = height,
+// teeth pointing to +y; tooth k is centred on x = (k + 1/2) · π·m, and both ends cut through
+// the middle of a tooth space.
+//
+// The profile, in the polar coordinates (r, θ) of one tooth (centred on θ = 0):
+//   pitch radius   r_p = m·z/2              base radius  r_b = r_p·cos α
+//   tip radius     r_a = r_p + (1 + x)·m    root radius  r_f = r_p − (1 + c − x)·m
+//   tooth thickness at the pitch circle (arc)  s = m·(π/2 + 2·x·tan α) − backlash
+//   the tooth is |θ| <= ψ(r), ψ(r) = s/(2·r_p) + inv(α) − inv(φ(r)), cos φ(r) = r_b / r,
+//   inv(φ) = tan φ − φ (the involute function); below the base circle the flank is the radial
+//   line ψ(r) = ψ(r_b).
+// The root fillet is the constant-radius round of radius ρ between the flank and the root
+// circle as the field lowering computes it (model::round_union of the distance d_flank =
+// min(r, r_b)·(|θ| − ψ(r)) and of r − r_f): its points have d_flank = ρ(1 − cos t),
+// r − r_f = ρ(1 − sin t), t in [0, π/2]. It is tangent to the flank (at r = r_f + ρ) and to the
+// root circle, and lies within ρ²/r_f of the circular arc of radius ρ about the point where
+// d_flank = r − r_f = ρ (1.4 % of ρ for m = 1, z = 20). ρ = fillet · m, reduced where the tooth
+// space is too narrow (see GearDimensions::fillet_radius).
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "frep/geometry.hpp"
+
+namespace frep::model {
+
+/// The 2D tooth profile of an external involute gear (parameter names as in freecad.gears and
+/// BOSL2).
+struct GearProfile {
+  double module = 1;           ///< m, mm, > 0
+  int teeth = 20;              ///< z, 4 <= z <= 1000
+  double pressure_angle = 20;  ///< α, degrees, 10 <= α <= 35
+  double shift = 0;            ///< profile shift coefficient x, -1 <= x <= 1 (× module)
+  double backlash = 0;         ///< mm along the pitch circle, taken off the tooth, >= 0
+  double clearance = 0.25;     ///< bottom clearance coefficient c, 0 <= c <= 1 (× module)
+  double fillet = 0.38;        ///< root fillet radius coefficient, 0 <= f <= 1 (× module)
+};
+
+/// Derived dimensions of a gear. Radii in mm, angles in radians.
+struct GearDimensions {
+  double pitch_radius = 0;     ///< r_p = m·z/2
+  double base_radius = 0;      ///< r_b = r_p·cos α
+  double tip_radius = 0;       ///< r_a = r_p + (1 + x)·m
+  double root_radius = 0;      ///< r_f = r_p − (1 + c − x)·m
+  double tooth_thickness = 0;  ///< s, arc length at the pitch circle, mm
+  double pitch_angle = 0;      ///< 2π/z, the angle from one tooth to the next
+  double pressure_angle = 0;   ///< α, radians
+  /// ψ(r_b) = s/(2 r_p) + inv(α): the flank's polar angle at and below the base circle.
+  double base_half_angle = 0;
+  /// ρ actually used: min(fillet·m, the largest round that fits the tooth space at the root,
+  /// (r_a − r_f)/2); 0 means a sharp root corner.
+  double fillet_radius = 0;
+};
+
+/// The dimensions of `g`. Throws Error(InvalidParameter) naming the parameter and the valid
+/// range for a value out of the ranges above, a root circle at or below the axis, a pointed
+/// tooth (the flanks cross below the tip circle: too much shift or backlash for so few teeth;
+/// the message gives the largest valid value) or teeth that meet at the root circle.
+GearDimensions gear_dimensions(const GearProfile& g);
+
+/// inv(φ) = tan φ − φ, radians.
+double involute(double phi);
+
+/// ψ(r): half the angle the tooth subtends at radius r (radians); the flank is |θ| = ψ(r).
+/// For r <= r_b it is base_half_angle (the radial part of the flank).
+double flank_half_angle(const GearDimensions& d, double r);
+
+/// The kind of a piece of an outline.
+enum class ProfileSegmentKind {
+  Involute,  ///< involute of the base circle (gear flank above the base circle)
+  Radial,    ///< straight flank: a radial line below the base circle, or a rack's flank
+  Fillet,    ///< root fillet (see the file comment)
+  Root,      ///< gear: arc of the root circle about the origin; rack: the root line
+  Tip,       ///< gear: arc of the tip circle about the origin; rack: the tip line
+  Line,      ///< rack: the back and the two end faces
+};
+
+/// A piece of an outline. `points` run in the outline's (counter-clockwise) order and the last
+/// point of a segment is the first of the next (segments of zero length are left out).
+struct ProfileSegment {
+  ProfileSegmentKind kind;
+  std::vector<Vec2> points;
+  /// Root and Tip arcs of a gear: the origin and the circle's radius; Fillet: the point where
+  /// d_flank = r − r_f = ρ and ρ (the centre and radius of the nearly circular arc); Involute:
+  /// the origin and the base radius; otherwise zero.
+  Vec2 center = Vec2::Zero();
+  double radius = 0;
+};
+
+/// The outline of the whole gear as segments, counter-clockwise, starting with tooth 0's lower
+/// (θ < 0) fillet. Per tooth: Fillet, [Radial], Involute, Tip, Involute, [Radial], Fillet, Root.
+/// `samples_per_flank` (>= 2) points on each involute (equally spaced in roll angle, so denser
+/// near the base circle where the curvature is high); fillets get max(4, n/2) points, tip and
+/// root arcs max(2, n/2), radial lines 2. Every point lies on the field's zero set (to rounding).
+/// Throws like gear_dimensions(), and for samples_per_flank < 2.
+std::vector<ProfileSegment> gear_profile_segments(const GearProfile& g, int samples_per_flank = 16);
+
+/// The segments' points as one closed counter-clockwise polygon (the last point is not
+/// repeated), e.g. for an OpenSCAD polygon().
+std::vector<Vec2> gear_outline(const GearProfile& g, int samples_per_flank = 16);
+
+/// A straight toothed rack that meshes with a GearProfile of the same module and pressure
+/// angle (and no shift).
+struct RackProfile {
+  double module = 1;           ///< m, mm, > 0
+  int teeth = 10;              ///< number of teeth, 1 <= n <= 10000
+  double pressure_angle = 20;  ///< degrees, 10 <= α <= 35
+  double backlash = 0;         ///< mm along the pitch line, taken off the tooth, >= 0
+  double clearance = 0.25;     ///< c (× module)
+  double height = 5;           ///< mm from the back (y = 0) to the pitch line; > (1 + c)·m
+  double fillet = 0.38;        ///< root fillet radius coefficient (× module)
+};
+
+/// Derived dimensions of a rack (mm).
+struct RackDimensions {
+  double pitch = 0;            ///< p = π·m, the tooth spacing
+  double length = 0;           ///< teeth · p
+  double pitch_line = 0;       ///< y of the pitch line (= height)
+  double tip_line = 0;         ///< pitch_line + m
+  double root_line = 0;        ///< pitch_line − (1 + c)·m
+  double tooth_thickness = 0;  ///< s = p/2 − backlash, at the pitch line
+  double pressure_angle = 0;   ///< α, radians
+  double fillet_radius = 0;    ///< ρ actually used (reduced to fit the tooth space)
+};
+
+/// The dimensions of `r`; throws Error(InvalidParameter) naming the parameter and its range.
+RackDimensions rack_dimensions(const RackProfile& r);
+
+/// The rack's outline, counter-clockwise from the back's left corner (0, 0): Line (back, right
+/// end), then per tooth from the right: Root, Fillet, Radial, Tip, Radial, Fillet, and a last
+/// Root and Line (left end). Sampling as in gear_profile_segments (flanks are straight: 2).
+std::vector<ProfileSegment> rack_profile_segments(const RackProfile& r, int samples_per_flank = 16);
+
+/// The rack's segments as one closed counter-clockwise polygon.
+std::vector<Vec2> rack_outline(const RackProfile& r, int samples_per_flank = 16);
+
+/// Signed area of a closed polygon (shoelace formula), positive when counter-clockwise.
+double polygon_area(std::span<const Vec2> polygon);
+
+}  // namespace frep::model

@@ -1,0 +1,444 @@
+// SPDX-License-Identifier: MIT
+// Exact lowering of the model to an OCCT BRep: primitives (BRepPrimAPI), quadrics as maps of
+// unit solids, affine maps (gp_Trsf / gp_GTrsf), sharp booleans (BRepAlgoAPI), arrays, and
+// helical sweeps (a pipe shell along a helix with a fixed binormal).
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepAlgoAPI_Common.hxx>
+#include <BRepAlgoAPI_Cut.hxx>
+#include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepBuilderAPI_GTransform.hxx>
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakeWire.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepFilletAPI_MakeFillet.hxx>
+#include <BRepGProp.hxx>
+#include <BRepLProp_SLProps.hxx>
+#include <BRepLib.hxx>
+#include <BRepOffsetAPI_MakePipeShell.hxx>
+#include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakeCone.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
+#include <BRepPrimAPI_MakeSphere.hxx>
+#include <BRepPrimAPI_MakeTorus.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <GProp_GProps.hxx>
+#include <Geom2d_Line.hxx>
+#include <Geom_CylindricalSurface.hxx>
+#include <Standard_Failure.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopTools_MapOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
+#include <cmath>
+#include <gp_Pln.hxx>
+#include <memory>
+
+#include "frep/error.hpp"
+#include "frep/field/bounds.hpp"
+#include "frep/model/patterns.hpp"
+#include "frep/model/transforms.hpp"
+#include "occt.hpp"
+#include "plan.hpp"
+
+namespace frep::exchange::step {
+namespace {
+
+using model::NodeKind;
+using model::Shape;
+
+constexpr double kPi = 3.14159265358979323846;
+
+[[noreturn]] void occt_failed(const std::string& what) {
+  throw Error(ErrorCode::Evaluation, "step", "step: OpenCASCADE " + what + " failed");
+}
+
+gp_Pnt pnt(const Vec3& v) {
+  return gp_Pnt(v.x(), v.y(), v.z());
+}
+
+TopoDS_Shape compound(const std::vector<TopoDS_Shape>& parts) {
+  TopoDS_Compound c;
+  BRep_Builder b;
+  b.MakeCompound(c);
+  for (const auto& p : parts) b.Add(c, p);
+  return c;
+}
+
+double volume(const TopoDS_Shape& s) {
+  GProp_GProps props;
+  BRepGProp::VolumeProperties(s, props);
+  return props.Mass();
+}
+
+enum class Bop { Fuse, Common, Cut };
+
+// One boolean of `object` with all `tools` at once (their union for Fuse and Cut).
+TopoDS_Shape boolean(Bop op, const TopoDS_Shape& object, const std::vector<TopoDS_Shape>& tools) {
+  TopTools_ListOfShape args, tls;
+  args.Append(object);
+  for (const auto& t : tools) tls.Append(t);
+  std::unique_ptr<BRepAlgoAPI_BooleanOperation> alg;
+  const char* name = "fuse";
+  switch (op) {
+    case Bop::Fuse:
+      alg = std::make_unique<BRepAlgoAPI_Fuse>();
+      break;
+    case Bop::Common:
+      alg = std::make_unique<BRepAlgoAPI_Common>();
+      name = "common";
+      break;
+    case Bop::Cut:
+      alg = std::make_unique<BRepAlgoAPI_Cut>();
+      name = "cut";
+      break;
+  }
+  alg->SetArguments(args);
+  alg->SetTools(tls);
+  alg->SetRunParallel(false);
+  alg->Build();
+  if (!alg->IsDone() || alg->HasErrors()) occt_failed(std::string("boolean ") + name);
+  const TopoDS_Shape plain = alg->Shape();
+  // Faces and edges split only by the operation (two boxes' coplanar sides) are merged back, so
+  // the file has the faces a designer would draw. OCCT 7.6's merge breaks some curved results
+  // (two spheres' lens; a torus groove in a ring), so it is kept only when it checks out.
+  try {
+    alg->SimplifyResult();
+    const TopoDS_Shape merged = alg->Shape();
+    if (BRepCheck_Analyzer(merged).IsValid() &&
+        std::abs(volume(merged) - volume(plain)) <= 1e-9 * std::abs(volume(plain)))
+      return merged;
+  } catch (const Standard_Failure&) {
+  }
+  return plain;
+}
+
+TopoDS_Shape transformed(const TopoDS_Shape& s, const gp_Trsf& t) {
+  BRepBuilderAPI_Transform tr(s, t, false);  // a location: the geometry is shared
+  if (!tr.IsDone()) occt_failed("transform");
+  return tr.Shape();
+}
+
+TopoDS_Shape half_space(const Vec3& normal, double d, const Box3& world) {
+  const double len = normal.norm();
+  const Vec3 n = normal / len;
+  d /= len;
+  const Vec3 c = world.center();
+  const double radius = 0.5 * world.size().norm();
+  const double dist = n.dot(c) - d;
+  if (dist > radius) return compound({});  // misses the region: empty
+  const double half = radius + std::abs(dist) + 1;
+  // A cube with its top face on the plane, covering the region.
+  const Vec3 o = c - dist * n;
+  const Vec3 xd = n.unitOrthogonal(), yd = n.cross(xd);
+  const Vec3 corner = o - half * (xd + yd) - 2 * half * n;
+  const gp_Ax2 ax(pnt(corner), gp_Dir(n.x(), n.y(), n.z()), gp_Dir(xd.x(), xd.y(), xd.z()));
+  return BRepPrimAPI_MakeBox(ax, 2 * half, 2 * half, 2 * half).Shape();
+}
+
+TopoDS_Shape quadric(const Shape& s, const Box3& world) {
+  const auto f = quadric_form(s);
+  if (!f) {
+    throw Error(ErrorCode::Unsupported, "quadric", "step: this quadric has no exact lowering");
+  }
+  Mat4 m = Mat4::Identity();
+  m.topLeftCorner<3, 3>() = f->linear;
+  m.topRightCorner<3, 1>() = f->centre;
+  const Box3 u = transform_box(m.inverse(), world);  // the region in unit coordinates
+  TopoDS_Shape unit;
+  switch (f->kind) {
+    case QuadricForm::Kind::Ellipsoid:
+      unit = BRepPrimAPI_MakeSphere(1.0).Shape();
+      break;
+    case QuadricForm::Kind::Cylinder: {
+      const double z0 = u.lo.z() - 1, z1 = u.hi.z() + 1;
+      unit =
+          BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, z0), gp_Dir(0, 0, 1)), 1.0, z1 - z0).Shape();
+      break;
+    }
+    case QuadricForm::Kind::Cone: {
+      // Each nappe the region reaches, apex at the origin (they touch only there).
+      std::vector<TopoDS_Shape> nappes;
+      if (u.hi.z() > 0) {
+        const double h = u.hi.z() + 1;
+        nappes.push_back(
+            BRepPrimAPI_MakeCone(gp_Ax2(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)), 0, h, h).Shape());
+      }
+      if (u.lo.z() < 0) {
+        const double h = -u.lo.z() + 1;
+        nappes.push_back(
+            BRepPrimAPI_MakeCone(gp_Ax2(gp_Pnt(0, 0, 0), gp_Dir(0, 0, -1)), 0, h, h).Shape());
+      }
+      unit = nappes.size() == 1 ? nappes[0] : compound(nappes);
+      break;
+    }
+  }
+  return apply_affine(unit, m);
+}
+
+class Lowerer {
+ public:
+  explicit Lowerer(const Substitutes& subs) : subs_(subs) {}
+
+  TopoDS_Shape lower(const Shape& s, const Box3& world) {
+    if (auto it = subs_.find(s.id()); it != subs_.end()) return it->second;
+    const auto P = s.params();
+    switch (s.kind()) {
+      case NodeKind::Sphere:
+        return BRepPrimAPI_MakeSphere(P[0]).Shape();
+      case NodeKind::Ellipsoid: {
+        Mat4 m = Mat4::Identity();
+        m.diagonal().head<3>() = Vec3(P[0], P[1], P[2]);
+        return apply_affine(BRepPrimAPI_MakeSphere(1.0).Shape(), m);
+      }
+      case NodeKind::Box:
+        return BRepPrimAPI_MakeBox(gp_Pnt(-P[0] / 2, -P[1] / 2, -P[2] / 2), P[0], P[1], P[2])
+            .Shape();
+      case NodeKind::Cylinder:
+        return BRepPrimAPI_MakeCylinder(P[0], P[1]).Shape();
+      case NodeKind::Cone:
+        if (P[0] == P[1]) return BRepPrimAPI_MakeCylinder(P[0], P[2]).Shape();
+        return BRepPrimAPI_MakeCone(P[0], P[1], P[2]).Shape();
+      case NodeKind::Torus:
+        return BRepPrimAPI_MakeTorus(P[0], P[1]).Shape();
+      case NodeKind::HalfSpace:
+        return half_space(Vec3(P[0], P[1], P[2]), P[3], world);
+      case NodeKind::Quadric:
+        return quadric(s, world);
+      case NodeKind::Union:
+      case NodeKind::Intersection:
+      case NodeKind::Difference:
+        return sharp_boolean(s, world);
+      case NodeKind::Translate:
+      case NodeKind::Rotate:
+      case NodeKind::Scale:
+      case NodeKind::Shear:
+      case NodeKind::Affine:
+        return apply_affine(lower(s.child(0), child_world(s, 0, world)),
+                            model::transform_matrix(s));
+      case NodeKind::PolarArray:
+      case NodeKind::LinearArray:
+        return array(s, world);
+      case NodeKind::HelicalSweep:
+        return helical_sweep(s);
+      case NodeKind::RoundUnion:
+      case NodeKind::RoundIntersection:
+      case NodeKind::RoundDifference:
+        return round_boolean(s, world);
+      case NodeKind::InvoluteGear:
+        return lower_gear(s);
+      case NodeKind::Rack:
+        return lower_rack(s);
+      default:
+        break;
+    }
+    throw Error(ErrorCode::Unsupported, std::string(s.kind_name()),
+                "step: node kind '" + std::string(s.kind_name()) + "' has no exact lowering");
+  }
+
+ private:
+  TopoDS_Shape sharp_boolean(const Shape& s, const Box3& world) {
+    std::vector<TopoDS_Shape> parts;
+    for (const Shape& c : s.children()) parts.push_back(lower(c, world));
+    if (parts.size() == 1) return parts[0];
+    const std::vector<TopoDS_Shape> rest(parts.begin() + 1, parts.end());
+    switch (s.kind()) {
+      case NodeKind::Union:
+        return boolean(Bop::Fuse, parts[0], rest);
+      case NodeKind::Difference:
+        return boolean(Bop::Cut, parts[0], rest);
+      default: {
+        // Common treats several tools as their union, so intersect one at a time.
+        TopoDS_Shape r = parts[0];
+        for (const auto& t : rest) r = boolean(Bop::Common, r, {t});
+        return r;
+      }
+    }
+  }
+
+  // A constant-radius round of two distance fields that meet at right angles is the rolling
+  // ball fillet of the seam (its cross-section is the quarter circle tangent to both faces), so
+  // it lowers to the sharp boolean with every seam edge filleted. Seams at other angles have a
+  // different blend in the field; those are refused (auto mode then meshes the body).
+  TopoDS_Shape round_boolean(const Shape& s, const Box3& world) {
+    const TopoDS_Shape a = lower(s.child(0), world), b = lower(s.child(1), world);
+    const double r = s.param("r");
+    std::unique_ptr<BRepAlgoAPI_BooleanOperation> op;
+    if (s.kind() == NodeKind::RoundUnion) {
+      op = std::make_unique<BRepAlgoAPI_Fuse>(a, b);
+    } else if (s.kind() == NodeKind::RoundIntersection) {
+      op = std::make_unique<BRepAlgoAPI_Common>(a, b);
+    } else {
+      op = std::make_unique<BRepAlgoAPI_Cut>(a, b);
+    }
+    if (!op->IsDone() || op->HasErrors()) occt_failed("boolean of a round");
+    const TopoDS_Shape sharp = op->Shape();
+    // The seam: edges of the result between a face that comes from `a` and one from `b`.
+    TopTools_MapOfShape from_a, from_b;
+    const auto collect = [&op](const TopoDS_Shape& src, TopTools_MapOfShape& out) {
+      for (TopExp_Explorer e(src, TopAbs_FACE); e.More(); e.Next()) {
+        out.Add(e.Current());
+        for (TopTools_ListIteratorOfListOfShape it(op->Modified(e.Current())); it.More(); it.Next())
+          out.Add(it.Value());
+      }
+    };
+    collect(a, from_a);
+    collect(b, from_b);
+    TopTools_IndexedDataMapOfShapeListOfShape faces_of;
+    TopExp::MapShapesAndAncestors(sharp, TopAbs_EDGE, TopAbs_FACE, faces_of);
+    BRepFilletAPI_MakeFillet fillet(sharp);
+    int edges = 0;
+    for (int k = 1; k <= faces_of.Extent(); ++k) {
+      const TopTools_ListOfShape& fl = faces_of.FindFromIndex(k);
+      if (fl.Extent() != 2 || fl.First().IsSame(fl.Last())) continue;
+      const TopoDS_Face f1 = TopoDS::Face(fl.First()), f2 = TopoDS::Face(fl.Last());
+      const bool a1 = from_a.Contains(f1) && !from_b.Contains(f1);
+      const bool b1 = from_b.Contains(f1) && !from_a.Contains(f1);
+      const bool a2 = from_a.Contains(f2) && !from_b.Contains(f2);
+      const bool b2 = from_b.Contains(f2) && !from_a.Contains(f2);
+      if (!((a1 && b2) || (b1 && a2))) continue;
+      const TopoDS_Edge e = TopoDS::Edge(faces_of.FindKey(k));
+      if (!perpendicular(e, f1, f2))
+        throw Error(ErrorCode::Unsupported, std::string(s.kind_name()),
+                    "step: " + std::string(s.kind_name()) +
+                        " of operands that do not meet at right angles has no exact lowering");
+      fillet.Add(r, e);
+      ++edges;
+    }
+    if (edges == 0)  // disjoint, or touching only where OCCT keeps no seam: not a fillet
+      throw Error(ErrorCode::Unsupported, std::string(s.kind_name()),
+                  "step: no seam to fillet for " + std::string(s.kind_name()));
+    fillet.Build();
+    if (!fillet.IsDone())
+      throw Error(ErrorCode::Unsupported, std::string(s.kind_name()),
+                  "step: OpenCASCADE could not fillet the " + std::string(s.kind_name()));
+    return fillet.Shape();
+  }
+
+  static bool perpendicular(const TopoDS_Edge& e, const TopoDS_Face& f1, const TopoDS_Face& f2) {
+    double first = 0, last = 0;
+    if (BRep_Tool::Curve(e, first, last).IsNull()) return false;
+    for (int i = 1; i <= 5; ++i) {
+      const double t = first + (last - first) * i / 6.0;
+      gp_Dir n[2];
+      const TopoDS_Face faces[2] = {f1, f2};
+      for (int k = 0; k < 2; ++k) {
+        double pf = 0, pl = 0;
+        const Handle(Geom2d_Curve) pc = BRep_Tool::CurveOnSurface(e, faces[k], pf, pl);
+        if (pc.IsNull()) return false;
+        const gp_Pnt2d uv = pc->Value(t);
+        BRepLProp_SLProps props(BRepAdaptor_Surface(faces[k]), uv.X(), uv.Y(), 1, 1e-9);
+        if (!props.IsNormalDefined()) return false;
+        n[k] = props.Normal();
+      }
+      if (std::abs(n[0].Dot(n[1])) > 1e-6) return false;
+    }
+    return true;
+  }
+
+  TopoDS_Shape array(const Shape& s, const Box3& world) {
+    const TopoDS_Shape child = lower(s.child(0), child_world(s, 0, world));
+    const int n = int(s.param("n"));
+    if (n == 1) return child;
+    std::vector<TopoDS_Shape> copies;
+    for (int k = 1; k < n; ++k) {
+      gp_Trsf t;
+      if (s.kind() == NodeKind::PolarArray) {
+        t.SetRotation(gp_Ax1(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)),
+                      k * model::polar_step_deg(s) * kPi / 180);
+      } else {
+        t.SetTranslation(gp_Vec(k * s.param("dx"), k * s.param("dy"), k * s.param("dz")));
+      }
+      copies.push_back(transformed(child, t));
+    }
+    return boolean(Bop::Fuse, child, copies);
+  }
+
+  // The profile is the child's section by the half-plane y = 0, x > 0; each of its points moves
+  // by the screw motion (angle φ, lift φ·pitch/2π), which is what a pipe shell along a helix
+  // does when its binormal is held on the z axis: the section stays in the meridian plane.
+  TopoDS_Shape helical_sweep(const Shape& s) {
+    const double pitch = s.param("pitch"), turns = s.param("turns");
+    const Shape& profile = s.child(0);
+    const Box3 pb = field::bounds(profile);
+    const TopoDS_Shape solid = lower(profile, child_world(s, 0, Box3::infinite()));
+    const gp_Pln meridian(gp_Ax3(gp_Pnt(0, 0, 0), gp_Dir(0, -1, 0), gp_Dir(1, 0, 0)));  // u=x, v=z
+    const TopoDS_Face plane = BRepBuilderAPI_MakeFace(meridian, pb.lo.x() / 2, pb.hi.x() + 1,
+                                                      pb.lo.z() - 1, pb.hi.z() + 1);
+    const TopoDS_Shape section = boolean(Bop::Common, plane, {solid});
+
+    const double radius = 0.5 * (pb.lo.x() + pb.hi.x());
+    Handle(Geom_CylindricalSurface) cyl = new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), radius);
+    Handle(Geom2d_Line) line = new Geom2d_Line(gp_Pnt2d(0, 0), gp_Dir2d(2 * kPi, pitch));
+    const double length = turns * std::hypot(2 * kPi, pitch);
+    TopoDS_Edge helix = BRepBuilderAPI_MakeEdge(line, cyl, 0.0, length);
+    BRepLib::BuildCurves3d(helix, 1e-7, GeomAbs_C2, 14, int(100 * turns + 10));
+    const TopoDS_Wire spine = BRepBuilderAPI_MakeWire(helix);
+
+    std::vector<TopoDS_Shape> sweeps;
+    for (TopExp_Explorer e(section, TopAbs_FACE); e.More(); e.Next()) {
+      const TopoDS_Face face = TopoDS::Face(e.Current());
+      int wires = 0;
+      for (TopExp_Explorer w(face, TopAbs_WIRE); w.More(); w.Next()) ++wires;
+      if (wires != 1) {
+        throw Error(ErrorCode::Unsupported, "helical_sweep",
+                    "step: helical_sweep of a profile with holes has no exact lowering");
+      }
+      BRepOffsetAPI_MakePipeShell pipe(spine);
+      pipe.SetMode(gp_Dir(0, 0, 1));
+      pipe.SetTolerance(1e-6, 1e-6, 1e-4);
+      pipe.Add(BRepTools::OuterWire(face), false, false);
+      pipe.Build();
+      if (!pipe.IsDone() || !pipe.MakeSolid()) occt_failed("helical pipe sweep");
+      sweeps.push_back(pipe.Shape());
+    }
+    if (sweeps.empty()) {
+      throw Error(ErrorCode::Unsupported, "helical_sweep",
+                  "step: the helical_sweep profile does not meet the half-plane y = 0, x > 0");
+    }
+    if (sweeps.size() == 1) return sweeps[0];
+    return boolean(Bop::Fuse, sweeps[0], {sweeps.begin() + 1, sweeps.end()});
+  }
+
+  const Substitutes& subs_;
+};
+
+}  // namespace
+
+TopoDS_Shape apply_affine(const TopoDS_Shape& s, const Mat4& m) {
+  const Mat3 l = m.topLeftCorner<3, 3>();
+  const Vec3 t = m.topRightCorner<3, 1>();
+  const double det = l.determinant();
+  const double k = std::cbrt(det);  // negative for a mirror: a point reflection times a rotation
+  const Mat3 r = l / k;
+  if ((r.transpose() * r - Mat3::Identity()).norm() < 1e-9) {
+    gp_Trsf rot, sc, tr;
+    rot.SetValues(r(0, 0), r(0, 1), r(0, 2), 0, r(1, 0), r(1, 1), r(1, 2), 0, r(2, 0), r(2, 1),
+                  r(2, 2), 0);
+    sc.SetScale(gp_Pnt(0, 0, 0), k);
+    tr.SetTranslation(gp_Vec(t.x(), t.y(), t.z()));
+    const gp_Trsf all = tr * sc * rot;
+    BRepBuilderAPI_Transform op(s, all, true);
+    if (!op.IsDone()) occt_failed("transform");
+    return op.Shape();
+  }
+  gp_GTrsf g;
+  g.SetVectorialPart(
+      gp_Mat(l(0, 0), l(0, 1), l(0, 2), l(1, 0), l(1, 1), l(1, 2), l(2, 0), l(2, 1), l(2, 2)));
+  g.SetTranslationPart(gp_XYZ(t.x(), t.y(), t.z()));
+  BRepBuilderAPI_GTransform op(s, g, true);
+  if (!op.IsDone()) occt_failed("general affine transform");
+  return op.Shape();
+}
+
+TopoDS_Shape lower_exact(const Shape& s, const Box3& world, const Substitutes& substitutes) {
+  Lowerer l(substitutes);
+  return l.lower(s, world);
+}
+
+}  // namespace frep::exchange::step

@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: MIT
+// Exact gears and racks: the outline of gear_geometry.hpp as edges (B-splines interpolating the
+// exact involute and fillet points, circular tip and root arcs, straight flanks), a planar face,
+// and a prism (spur, rack) or a pipe shell whose section turns with a helix (helical gears).
+#include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakeWire.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
+#include <BRepLib.hxx>
+#include <BRepOffsetAPI_MakePipeShell.hxx>
+#include <BRepPrimAPI_MakePrism.hxx>
+#include <BRepTools.hxx>
+#include <GC_MakeArcOfCircle.hxx>
+#include <Geom2d_Line.hxx>
+#include <GeomAPI_Interpolate.hxx>
+#include <Geom_CylindricalSurface.hxx>
+#include <TColgp_HArray1OfPnt.hxx>
+#include <TopoDS.hxx>
+#include <cmath>
+#include <gp_Circ.hxx>
+
+#include "frep/error.hpp"
+#include "frep/model/gear.hpp"
+#include "occt.hpp"
+
+namespace frep::exchange::step {
+namespace {
+
+using model::ProfileSegment;
+using model::ProfileSegmentKind;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Points per involute flank. A cubic through 32 points of an involute (equal roll-angle steps)
+// stays within about 1e-6 mm of it for modules up to 10 (the curvature varies slowly); the
+// tests compare the solid's volume with a 256-point outline.
+constexpr int kFlankSamples = 32;
+
+[[noreturn]] void failed(const std::string& what) {
+  throw Error(ErrorCode::Evaluation, "step", "step: OpenCASCADE " + what + " failed");
+}
+
+gp_Pnt pnt(const Vec2& p) {
+  return gp_Pnt(p.x(), p.y(), 0);
+}
+
+TopoDS_Edge spline_edge(const std::vector<Vec2>& pts) {
+  if (pts.size() == 2) return BRepBuilderAPI_MakeEdge(pnt(pts[0]), pnt(pts[1]));
+  Handle(TColgp_HArray1OfPnt) arr = new TColgp_HArray1OfPnt(1, int(pts.size()));
+  for (std::size_t i = 0; i < pts.size(); ++i) arr->SetValue(int(i) + 1, pnt(pts[i]));
+  GeomAPI_Interpolate interp(arr, false, 1e-9);
+  interp.Perform();
+  if (!interp.IsDone()) failed("B-spline interpolation of a gear flank");
+  return BRepBuilderAPI_MakeEdge(interp.Curve());
+}
+
+TopoDS_Edge arc_edge(const ProfileSegment& s) {
+  const gp_Circ circle(gp_Ax2(gp_Pnt(s.center.x(), s.center.y(), 0), gp_Dir(0, 0, 1)), s.radius);
+  GC_MakeArcOfCircle arc(circle, pnt(s.points.front()), pnt(s.points.back()), true);
+  if (!arc.IsDone()) failed("arc of a gear outline");
+  return BRepBuilderAPI_MakeEdge(arc.Value());
+}
+
+TopoDS_Face outline_face(const std::vector<ProfileSegment>& segments, bool gear) {
+  BRepBuilderAPI_MakeWire wire;
+  for (const ProfileSegment& s : segments) {
+    TopoDS_Edge e;
+    switch (s.kind) {
+      case ProfileSegmentKind::Involute:
+      case ProfileSegmentKind::Fillet:
+        e = spline_edge(s.points);
+        break;
+      case ProfileSegmentKind::Root:
+      case ProfileSegmentKind::Tip:
+        e = gear
+                ? arc_edge(s)
+                : TopoDS_Edge(BRepBuilderAPI_MakeEdge(pnt(s.points.front()), pnt(s.points.back())));
+        break;
+      case ProfileSegmentKind::Radial:
+      case ProfileSegmentKind::Line:
+        e = BRepBuilderAPI_MakeEdge(pnt(s.points.front()), pnt(s.points.back()));
+        break;
+    }
+    wire.Add(e);
+    if (!wire.IsDone()) failed("wire of a gear outline");
+  }
+  BRepBuilderAPI_MakeFace face(wire.Wire(), true);
+  if (!face.IsDone()) failed("face of a gear outline");
+  return face.Face();
+}
+
+TopoDS_Shape prism(const TopoDS_Face& f, double height) {
+  BRepPrimAPI_MakePrism p(f, gp_Vec(0, 0, height));
+  if (!p.IsDone()) failed("prism");
+  return p.Shape();
+}
+
+// The section turned by k·z radians at height z, from z = 0 to `height`: a pipe along the axis
+// whose normal points at a helix of the same twist (the auxiliary spine).
+TopoDS_Shape twisted(const TopoDS_Face& f, double height, double k, double radius) {
+  const TopoDS_Wire spine =
+      BRepBuilderAPI_MakeWire(BRepBuilderAPI_MakeEdge(gp_Pnt(0, 0, 0), gp_Pnt(0, 0, height)));
+  Handle(Geom_CylindricalSurface) cyl = new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), radius);
+  Handle(Geom2d_Line) line = new Geom2d_Line(gp_Pnt2d(0, 0), gp_Dir2d(k, 1));
+  TopoDS_Edge helix = BRepBuilderAPI_MakeEdge(line, cyl, 0.0, height * std::hypot(k, 1.0));
+  BRepLib::BuildCurves3d(helix, 1e-7, GeomAbs_C2, 14, 100);
+  BRepOffsetAPI_MakePipeShell pipe(spine);
+  pipe.SetMode(BRepBuilderAPI_MakeWire(helix).Wire(), false, BRepFill_NoContact);
+  pipe.SetTolerance(1e-6, 1e-6, 1e-4);
+  pipe.Add(BRepTools::OuterWire(f), false, false);
+  pipe.Build();
+  if (!pipe.IsDone() || !pipe.MakeSolid()) failed("helical gear sweep");
+  return pipe.Shape();
+}
+
+}  // namespace
+
+TopoDS_Shape lower_gear(const model::Shape& s) {
+  const model::GearProfile g = model::gear_profile(s);
+  const double t = s.param("thickness");
+  const double k = std::tan(s.param("helix_angle") * kPi / 180) / (g.module * g.teeth / 2);
+  const TopoDS_Face face = outline_face(model::gear_profile_segments(g, kFlankSamples), true);
+  if (k == 0) return prism(face, t);
+  const double radius = g.module * g.teeth / 2;
+  if (s.param("herringbone") == 0) return twisted(face, t, k, radius);
+  // Double helical: the upper half twists from the middle up, the lower half is its mirror.
+  gp_Trsf up;
+  up.SetTranslation(gp_Vec(0, 0, t / 2));
+  const TopoDS_Shape upper = BRepBuilderAPI_Transform(twisted(face, t / 2, k, radius), up, true);
+  gp_Trsf mirror;
+  mirror.SetMirror(gp_Ax2(gp_Pnt(0, 0, t / 2), gp_Dir(0, 0, 1)));
+  const TopoDS_Shape lower = BRepBuilderAPI_Transform(upper, mirror, true);
+  BRepAlgoAPI_Fuse fuse(upper, lower);
+  if (!fuse.IsDone()) failed("fuse of a double helical gear");
+  return fuse.Shape();
+}
+
+TopoDS_Shape lower_rack(const model::Shape& s) {
+  const model::RackProfile r = model::rack_profile(s);
+  return prism(outline_face(model::rack_profile_segments(r, kFlankSamples), false),
+               s.param("thickness"));
+}
+
+}  // namespace frep::exchange::step

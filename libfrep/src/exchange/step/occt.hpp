@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+// Private: the OCCT side of the BRep lowering (included only by src/exchange/step/*.cpp).
+#pragma once
+
+#include <TopoDS_Shape.hxx>
+#include <map>
+#include <string>
+
+#include "frep/geometry.hpp"
+#include "frep/mesh/tri_mesh.hpp"
+#include "frep/model/shape.hpp"
+
+namespace frep::exchange::step {
+
+/// Solids already made for some nodes (the mesh-based parts of a body), by node identity.
+using Substitutes = std::map<const model::Node*, TopoDS_Shape>;
+
+/// The exact BRep of `s` inside `world` (outside it the result may differ from the model:
+/// unbounded operands are clipped to it). Nodes in `substitutes` are taken from there.
+/// Throws Error(Unsupported) for a node without an exact lowering, Error(Evaluation) when an
+/// OCCT operation fails.
+TopoDS_Shape lower_exact(const model::Shape& s, const Box3& world, const Substitutes& substitutes);
+
+/// An InvoluteGear node as a solid: prism (spur) or twisted pipe shell (helical, double
+/// helical) of the exact outline (lower_gear.cpp).
+TopoDS_Shape lower_gear(const model::Shape& gear);
+/// A Rack node as a prism of its outline (lower_gear.cpp).
+TopoDS_Shape lower_rack(const model::Shape& rack);
+
+/// A closed solid of one planar face per triangle of `mesh` (closed, outward oriented, shared
+/// vertices), with coplanar neighbours merged when `merge_coplanar`. Throws Error(Evaluation)
+/// when the result does not pass BRepCheck_Analyzer.
+TopoDS_Shape mesh_to_solid(const mesh::TriMesh& mesh, bool merge_coplanar);
+
+/// Applies the affine map `m` (bottom row 0 0 0 1): a similarity through gp_Trsf (faces keep
+/// their type), anything else through gp_GTrsf (faces become B-splines).
+TopoDS_Shape apply_affine(const TopoDS_Shape& s, const Mat4& m);
+
+}  // namespace frep::exchange::step

@@ -1,0 +1,401 @@
+// SPDX-License-Identifier: MIT
+// The bodies' BReps (exact lowering, or the decimated mesh as planar faces within a face
+// budget), their BREP text, and the STEP file through OCCT's XDE (named, coloured products).
+#include "frep/exchange/step_writer.hpp"
+
+#include <unistd.h>
+#include <BRepBndLib.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepGProp.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
+#include <BRepTools.hxx>
+#include <Bnd_Box.hxx>
+#include <GProp_GProps.hxx>
+#include <Interface_Static.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_PrinterOStream.hxx>
+#include <Quantity_Color.hxx>
+#include <STEPCAFControl_Writer.hxx>
+#include <STEPControl_Controller.hxx>
+#include <ShapeFix_Shape.hxx>
+#include <Standard_Failure.hxx>
+#include <TDataStd_Name.hxx>
+#include <TDocStd_Document.hxx>
+#include <TopExp_Explorer.hxx>
+#include <XCAFApp_Application.hxx>
+#include <XCAFDoc_ColorTool.hxx>
+#include <XCAFDoc_DocumentTool.hxx>
+#include <XCAFDoc_ShapeTool.hxx>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <system_error>
+
+#include "frep/error.hpp"
+#include "frep/field/bounds.hpp"
+#include "frep/field/gradient_eval.hpp"
+#include "frep/field/tape.hpp"
+#include "frep/mesh/decimate.hpp"
+#include "frep/mesh/mesher.hpp"
+#include "frep/model/booleans.hpp"
+#include "frep/model/primitives.hpp"
+#include "frep/model/transforms.hpp"
+#include "occt.hpp"
+#include "plan.hpp"
+
+namespace frep::exchange {
+namespace {
+
+using step::MeshPart;
+
+std::string occt_message(const Standard_Failure& e) {
+  std::string m = e.GetMessageString() ? e.GetMessageString() : "";
+  if (m.empty()) m = e.DynamicType()->Name();
+  std::replace(m.begin(), m.end(), '\n', ' ');
+  return "step: OpenCASCADE failed: " + m;
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+// One meshed subtree on its way to a solid.
+struct MeshJob {
+  std::size_t body = 0;
+  MeshPart part{model::sphere(1), Box3::empty()};
+  mesh::TriMesh mesh;
+  std::size_t triangles = 0;  // from the mesher
+  double max_error = 0;       // decimation bound used, mm
+  double surface_error = 0;   // measured, mm
+  std::string reason;
+};
+
+struct Lowered {
+  TopoDS_Shape shape;
+  BrepBody info;
+};
+
+// The shape to mesh for a part: clipped to its region when it reaches out of it.
+model::Shape clipped(const MeshPart& p) {
+  const Box3 b = field::bounds(p.shape);
+  const Box3 w = p.world;
+  if (b.is_bounded() && (b.lo.array() >= w.lo.array()).all() &&
+      (b.hi.array() <= w.hi.array()).all())
+    return p.shape;
+  return model::intersect(p.shape, model::translate(model::box(w.size()), w.center()));
+}
+
+void mesh_jobs(std::vector<MeshJob>& jobs, const std::vector<Body>& bodies, const BrepOptions& o) {
+  std::size_t total = 0;
+  for (MeshJob& j : jobs) {
+    const model::Shape s = clipped(j.part);
+    const Box3 b = field::bounds(s);
+    mesh::MeshOptions mo;
+    // Coarser than the mesher's default: decimation costs more than linear time, and the
+    // chord error of a 1/40 cell on a curved face is already of the order of side/1000.
+    mo.resolution = o.mesh_resolution > 0 ? o.mesh_resolution : b.size().maxCoeff() / 40;
+    mo.threads = o.threads;
+    mo.cancel = o.cancel;
+    j.mesh = mesh::mesh_shape(s, mo);
+    j.triangles = j.mesh.triangles.size();
+    j.max_error = o.mesh_error > 0 ? o.mesh_error : b.size().maxCoeff() / 1000;
+    auto grad = std::make_shared<field::GradientEvaluator>(field::compile(s));
+    mesh::DecimateOptions d;
+    d.max_error = j.max_error;
+    d.surface_distance = [grad](const Vec3& p) {
+      const auto vg = grad->eval(p);
+      const double g = vg.gradient.norm();
+      return g > 0 ? std::abs(vg.value) / g : 0.0;
+    };
+    const mesh::DecimateStats st = mesh::decimate(j.mesh, d);
+    j.surface_error = std::max(st.max_surface_error, 0.0);
+    total += j.mesh.triangles.size();
+  }
+  if (total > o.face_budget) {
+    std::string detail;
+    for (const MeshJob& j : jobs) {
+      if (!detail.empty()) detail += "; ";
+      detail += "body '" + bodies[j.body].name + "': " + std::to_string(j.triangles) +
+                " triangles from the mesher, " + std::to_string(j.mesh.triangles.size()) +
+                " after decimation within " + fmt(j.max_error) + " mm";
+    }
+    throw Error(ErrorCode::InvalidParameter, "face_budget",
+                "step: the mesh-based parts need " + std::to_string(total) +
+                    " planar faces, over the face budget of " + std::to_string(o.face_budget) +
+                    " (" + detail + "); raise it with --face-budget " + std::to_string(total) +
+                    " or allow a coarser mesh");
+  }
+}
+
+std::size_t count(const TopoDS_Shape& s, TopAbs_ShapeEnum type) {
+  std::size_t n = 0;
+  for (TopExp_Explorer e(s, type); e.More(); e.Next()) ++n;
+  return n;
+}
+
+// The optimal box, widened to a triangulation's (within 1e-3 of the size): the optimal box
+// alone misses extremes of rational B-spline faces by up to 1%.
+Box3 fine_box(const TopoDS_Shape& s, double size) {
+  Bnd_Box opt, tri;
+  BRepBndLib::AddOptimal(s, opt, false, false);
+  BRepMesh_IncrementalMesh(s, 1e-3 * size, false, 0.5);
+  BRepBndLib::Add(s, tri, true);
+  const double gap = tri.GetGap();
+  double a[6], b[6];
+  opt.Get(a[0], a[1], a[2], a[3], a[4], a[5]);
+  tri.Get(b[0], b[1], b[2], b[3], b[4], b[5]);
+  Box3 out;
+  for (int i = 0; i < 3; ++i) {
+    out.lo[i] = std::min(a[i], b[i] + gap);
+    out.hi[i] = std::max(a[i + 3], b[i + 3] - gap);
+  }
+  return out;
+}
+
+// Volume by adaptive integration (the fixed Gauss rule is off by 1e-3 on B-spline faces) and
+// the fine box; the triangulation is dropped again so that the BREP text stays geometry only.
+void measure(const TopoDS_Shape& s, BrepBody& info) {
+  GProp_GProps props;
+  BRepGProp::VolumeProperties(s, props, 1e-6);
+  info.volume = props.Mass();
+  Bnd_Box rough;
+  BRepBndLib::Add(s, rough, false);
+  if (!rough.IsVoid()) {
+    info.bbox = fine_box(s, std::sqrt(rough.SquareExtent()));
+    BRepTools::Clean(s);
+  }
+  info.solids = count(s, TopAbs_SOLID);
+  info.faces = count(s, TopAbs_FACE);
+}
+
+std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOptions& o) {
+  if (o.face_budget == 0) {
+    throw_out_of_range("step", "face_budget", 0, ">= 1");
+  }
+  std::vector<Box3> worlds;
+  std::vector<MeshJob> jobs;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    worlds.push_back(step::body_world(bodies[i].shape, bodies[i].name));
+    for (MeshPart& p : step::plan_mesh_parts(bodies[i].shape, bodies[i].name, o.mode, worlds[i])) {
+      MeshJob j;
+      j.body = i;
+      j.part = p;
+      j.reason = o.mode == BrepMode::Mesh ? "mesh mode" : first_non_exact(p.shape).value_or("");
+      jobs.push_back(std::move(j));
+    }
+  }
+  mesh_jobs(jobs, bodies, o);
+  std::size_t used = 0;  // planar faces from meshes so far, against the face budget
+  for (const MeshJob& j : jobs) used += j.mesh.triangles.size();
+  std::vector<step::Substitutes> subs(bodies.size());
+  std::vector<Lowered> out(bodies.size());
+  for (const MeshJob& j : jobs) {
+    subs[j.body][j.part.shape.id()] = step::mesh_to_solid(j.mesh, o.merge_coplanar);
+    BrepBody& info = out[j.body].info;
+    info.triangles += j.mesh.triangles.size();
+    info.mesh_error = std::max(info.mesh_error, j.surface_error);
+    if (info.mesh_reason.empty()) info.mesh_reason = j.reason;
+  }
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (o.cancel && o.cancel->load()) throw Error(ErrorCode::Cancelled, "step", "cancelled");
+    Lowered& l = out[i];
+    l.info.name = bodies[i].name;
+    l.info.exact = l.info.triangles == 0 && l.info.mesh_reason.empty();
+    if (bodies[i].material) l.info.color = bodies[i].material->color;
+    try {
+      l.shape = step::lower_exact(bodies[i].shape, worlds[i], subs[i]);
+    } catch (const Error& e) {
+      // A node the plan took for exact turned out not to be (a round whose operands do not
+      // meet at right angles): in auto mode the whole body is meshed instead.
+      if (e.code() != ErrorCode::Unsupported || o.mode != BrepMode::Auto) throw;
+      std::vector<MeshJob> late(1);
+      late[0].body = i;
+      late[0].part = MeshPart{bodies[i].shape, worlds[i]};
+      late[0].reason = e.where();
+      BrepOptions rest = o;
+      rest.face_budget = o.face_budget > used ? o.face_budget - used : 1;
+      mesh_jobs(late, bodies, rest);
+      used += late[0].mesh.triangles.size();
+      l.shape = step::mesh_to_solid(late[0].mesh, o.merge_coplanar);
+      l.info.exact = false;
+      l.info.triangles = late[0].mesh.triangles.size();
+      l.info.mesh_error = late[0].surface_error;
+      l.info.mesh_reason = late[0].reason;
+    }
+    if (!BRepCheck_Analyzer(l.shape).IsValid()) {
+      ShapeFix_Shape fix(l.shape);
+      fix.Perform();
+      l.shape = fix.Shape();
+      if (!BRepCheck_Analyzer(l.shape).IsValid()) {
+        throw Error(ErrorCode::Evaluation, bodies[i].name,
+                    "step: the BRep of body '" + bodies[i].name +
+                        "' does not pass BRepCheck_Analyzer; try --step-mode mesh");
+      }
+    }
+    measure(l.shape, l.info);
+    if (l.info.solids == 0) {
+      throw Error(ErrorCode::Evaluation, bodies[i].name,
+                  "step: body '" + bodies[i].name + "' is empty");
+    }
+    if (!l.info.exact && o.note) {
+      o.note("step: body '" + l.info.name + "' is mesh-based (" + l.info.mesh_reason + "): " +
+             std::to_string(l.info.faces) + " faces from " + std::to_string(l.info.triangles) +
+             " triangles, within " + fmt(l.info.mesh_error) + " mm of the model");
+    }
+  }
+  return out;
+}
+
+std::string brep_text(const TopoDS_Shape& s) {
+  std::ostringstream os;
+  os.precision(17);  // the stream's precision is the text's: 6 digits would move the faces
+  BRepTools::Write(s, os);
+  return os.str();
+}
+
+// Takes OCCT's console printers away while alive (the STEP writer's statistics go to them).
+class QuietMessenger {
+ public:
+  QuietMessenger() {
+    Handle(Message_Messenger) m = Message::DefaultMessenger();
+    Message_SequenceOfPrinters& ps = m->ChangePrinters();
+    for (int i = ps.Length(); i >= 1; --i) {
+      if (ps.Value(i)->IsKind(STANDARD_TYPE(Message_PrinterOStream))) {
+        removed_.push_back(ps.Value(i));
+        ps.Remove(i);
+      }
+    }
+  }
+  ~QuietMessenger() {
+    for (auto& p : removed_) Message::DefaultMessenger()->AddPrinter(p);
+  }
+  QuietMessenger(const QuietMessenger&) = delete;
+  QuietMessenger& operator=(const QuietMessenger&) = delete;
+
+ private:
+  std::vector<Handle(Message_Printer)> removed_;
+};
+
+}  // namespace
+
+StepSchema parse_step_schema(std::string_view text) {
+  std::string t(text);
+  std::transform(t.begin(), t.end(), t.begin(), [](unsigned char ch) { return std::tolower(ch); });
+  if (t == "ap214") return StepSchema::Ap214;
+  if (t == "ap242") return StepSchema::Ap242;
+  throw Error(ErrorCode::InvalidParameter, "step_schema",
+              "step schema '" + std::string(text) + "' is not known; valid: ap214, ap242");
+}
+
+std::string_view to_string(StepSchema schema) {
+  return schema == StepSchema::Ap242 ? "ap242" : "ap214";
+}
+
+std::vector<BrepBody> to_brep(const std::vector<Body>& bodies, const BrepOptions& options) {
+  try {
+    QuietMessenger quiet;
+    std::vector<BrepBody> out;
+    for (Lowered& l : lower_bodies(bodies, options)) {
+      l.info.brep = brep_text(l.shape);
+      out.push_back(std::move(l.info));
+    }
+    return out;
+  } catch (const Standard_Failure& e) {
+    throw Error(ErrorCode::Evaluation, "step", occt_message(e));
+  }
+}
+
+std::string brep_string(const model::Shape& shape, const BrepOptions& options) {
+  return to_brep({Body{"shape", shape, std::nullopt, ""}}, options).at(0).brep;
+}
+
+StepReport write_step(const std::filesystem::path& path, const std::vector<Body>& bodies,
+                      const StepOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (bodies.empty()) {
+    throw Error(ErrorCode::InvalidParameter, "bodies", "step: no bodies to write");
+  }
+  const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
+  if (!std::filesystem::is_directory(dir)) {
+    throw Error(ErrorCode::Io, path.string(),
+                "cannot write '" + path.string() + "': no folder '" + dir.string() + "'");
+  }
+  const std::filesystem::path tmp =
+      dir / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
+  StepReport report;
+  try {
+    QuietMessenger quiet;
+    std::vector<Lowered> lowered = lower_bodies(bodies, options.brep);
+
+    Handle(TDocStd_Document) doc;
+    XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
+    Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+    Handle(XCAFDoc_ColorTool) colors = XCAFDoc_DocumentTool::ColorTool(doc->Main());
+    const std::string top = options.name.empty() ? path.stem().string() : options.name;
+    TDF_Label assembly;
+    if (lowered.size() > 1) {
+      assembly = shapes->NewShape();
+      TDataStd_Name::Set(assembly, TCollection_ExtendedString(top.c_str(), true));
+    }
+    for (const Lowered& l : lowered) {
+      const TDF_Label part = shapes->AddShape(l.shape, false);
+      TDataStd_Name::Set(part, TCollection_ExtendedString(l.info.name.c_str(), true));
+      if (l.info.color) {
+        const auto& c = *l.info.color;
+        // Material colours are display (sRGB) values, which is what STEP files hold.
+        const Quantity_Color qc(c[0], c[1], c[2], Quantity_TOC_sRGB);
+        colors->SetColor(part, qc, XCAFDoc_ColorGen);
+        colors->SetColor(part, qc, XCAFDoc_ColorSurf);
+      }
+      if (!assembly.IsNull()) shapes->AddComponent(assembly, part, TopLoc_Location());
+    }
+    shapes->UpdateAssemblies();
+
+    // The statics exist once the STEP controller is initialised, and the writer's model takes
+    // its schema from them when it is made: set them in between.
+    STEPControl_Controller::Init();
+    Interface_Static::SetCVal("write.step.schema",
+                              options.schema == StepSchema::Ap242 ? "AP242DIS" : "AP214IS");
+    Interface_Static::SetCVal("write.step.unit", "MM");
+    Interface_Static::SetCVal("write.step.product.name", top.c_str());
+    STEPCAFControl_Writer writer;
+    writer.SetColorMode(true);
+    writer.SetNameMode(true);
+    if (!writer.Transfer(doc, STEPControl_AsIs)) {
+      throw Error(ErrorCode::Evaluation, "step", "step: OpenCASCADE could not transfer the shapes");
+    }
+    if (writer.Write(tmp.string().c_str()) != IFSelect_RetDone) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw Error(ErrorCode::Io, path.string(), "cannot write '" + tmp.string() + "'");
+    }
+    XCAFApp_Application::GetApplication()->Close(doc);
+    for (Lowered& l : lowered) report.bodies.push_back(std::move(l.info));
+  } catch (const Standard_Failure& e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw Error(ErrorCode::Evaluation, "step", occt_message(e));
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw Error(ErrorCode::Io, path.string(), "cannot write '" + path.string() + "'");
+  }
+  report.bytes = std::filesystem::file_size(path);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+}  // namespace frep::exchange

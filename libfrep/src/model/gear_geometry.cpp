@@ -1,0 +1,326 @@
+// SPDX-License-Identifier: MIT
+// Involute gear and rack geometry: dimensions, validation, outlines.
+#include "frep/model/gear_geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "frep/error.hpp"
+
+namespace frep::model {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+double radians(double deg) {
+  return deg * kPi / 180;
+}
+
+void check_range(const char* owner, const char* name, double v, double lo, double hi) {
+  if (std::isfinite(v) && v >= lo && v <= hi) return;
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on "[" + std::string&&.
+  std::string range("[");
+  range += format_number(lo);
+  range += ", ";
+  range += format_number(hi);
+  range += "]";
+  throw_out_of_range(owner, name, v, range);
+}
+
+// Polar angle of the flank at radius r, the part of ψ(r) that depends on the profile.
+double half_angle(double psi_base, double rb, double r) {
+  if (r <= rb) return psi_base;
+  const double t = std::sqrt(r * r / (rb * rb) - 1);  // roll angle = tan φ
+  return psi_base - (t - std::atan(t));
+}
+
+struct Raw {
+  double rp, rb, ra, rf, s, alpha, psi_base;
+};
+
+Raw raw_dimensions(const GearProfile& g, double shift, double backlash) {
+  Raw d{};
+  const double m = g.module;
+  d.alpha = radians(g.pressure_angle);
+  d.rp = m * g.teeth / 2;
+  d.rb = d.rp * std::cos(d.alpha);
+  d.ra = d.rp + (1 + shift) * m;
+  d.rf = d.rp - (1 + g.clearance - shift) * m;
+  d.s = m * (kPi / 2 + 2 * shift * std::tan(d.alpha)) - backlash;
+  d.psi_base = d.s / (2 * d.rp) + involute(d.alpha);
+  return d;
+}
+
+double tip_half_angle(const GearProfile& g, double shift, double backlash) {
+  const Raw d = raw_dimensions(g, shift, backlash);
+  return half_angle(d.psi_base, d.rb, d.ra);
+}
+
+Vec2 polar(double r, double theta) {
+  return {r * std::cos(theta), r * std::sin(theta)};
+}
+
+// Appends `seg` unless it has no length; chains its first point onto the previous segment's
+// last point so consecutive segments share the point exactly.
+void push(std::vector<ProfileSegment>& out, ProfileSegment seg) {
+  if (seg.points.size() < 2) return;
+  if ((seg.points.front() - seg.points.back()).norm() < 1e-12 && seg.points.size() == 2) return;
+  if (!out.empty()) seg.points.front() = out.back().points.back();
+  out.push_back(std::move(seg));
+}
+
+std::vector<Vec2> flatten(const std::vector<ProfileSegment>& segs) {
+  std::vector<Vec2> out;
+  for (const auto& s : segs)
+    for (std::size_t i = out.empty() ? 0 : 1; i < s.points.size(); ++i) out.push_back(s.points[i]);
+  if (out.size() > 1 && (out.front() - out.back()).norm() < 1e-12) out.pop_back();
+  return out;
+}
+
+}  // namespace
+
+double involute(double phi) {
+  return std::tan(phi) - phi;
+}
+
+double flank_half_angle(const GearDimensions& d, double r) {
+  return half_angle(d.base_half_angle, d.base_radius, r);
+}
+
+GearDimensions gear_dimensions(const GearProfile& g) {
+  const char* o = "gear";
+  require(std::isfinite(g.module) && g.module > 0 && g.module <= 1000, o, "module", g.module,
+          "0 < module <= 1000");
+  check_range(o, "teeth", g.teeth, 4, 1000);
+  check_range(o, "pressure_angle", g.pressure_angle, 10, 35);
+  check_range(o, "shift", g.shift, -1, 1);
+  check_range(o, "clearance", g.clearance, 0, 1);
+  check_range(o, "fillet", g.fillet, 0, 1);
+  require(std::isfinite(g.backlash) && g.backlash >= 0, o, "backlash", g.backlash, "backlash >= 0");
+  const Raw d = raw_dimensions(g, g.shift, g.backlash);
+  const double m = g.module;
+  if (!(d.rf > 0))
+    throw_out_of_range(o, "shift", g.shift,
+                       "shift > " + format_number(1 + g.clearance - g.teeth / 2.0) +
+                           " (the root circle must stay off the axis for teeth = " +
+                           std::to_string(g.teeth) + ")");
+  if (!(tip_half_angle(g, g.shift, g.backlash) > 0)) {
+    // Pointed teeth. The tip thickness falls as the shift grows and as the backlash grows:
+    // name the shift when a smaller one would do, else the backlash.
+    const Raw d0 = raw_dimensions(g, g.shift, 0);
+    double lo = -1, hi = g.shift;
+    if (g.shift > -1 && tip_half_angle(g, -1, g.backlash) > 0) {
+      for (int i = 0; i < 60; ++i) {
+        const double mid = (lo + hi) / 2;
+        (tip_half_angle(g, mid, g.backlash) > 0 ? lo : hi) = mid;
+      }
+      throw_out_of_range(o, "shift", g.shift,
+                         "shift < " + format_number(std::floor(lo * 1e4) / 1e4) +
+                             " (pointed teeth beyond it for teeth = " + std::to_string(g.teeth) +
+                             ", backlash = " + format_number(g.backlash) + ")");
+    }
+    // ψ(r_a) = backlash-free ψ(r_a) − backlash / (2 r_p) must stay positive.
+    const double bmax = 2 * d0.rp * half_angle(d0.psi_base, d0.rb, d0.ra);
+    throw_out_of_range(o, "backlash", g.backlash,
+                       "0 <= backlash < " + format_number(std::floor(bmax * 1e4) / 1e4) +
+                           " (pointed teeth beyond it)");
+  }
+  GearDimensions out;
+  out.pitch_radius = d.rp;
+  out.base_radius = d.rb;
+  out.tip_radius = d.ra;
+  out.root_radius = d.rf;
+  out.tooth_thickness = d.s;
+  out.pitch_angle = 2 * kPi / g.teeth;
+  out.pressure_angle = d.alpha;
+  out.base_half_angle = d.psi_base;
+  const double root_gap = kPi / g.teeth - half_angle(d.psi_base, d.rb, d.rf);
+  if (!(root_gap > 0))
+    throw_out_of_range(o, "shift", g.shift,
+                       "a smaller shift (the teeth meet at the root circle for teeth = " +
+                           std::to_string(g.teeth) + ")");
+  out.fillet_radius = std::min({g.fillet * m, root_gap * std::min(d.rf, d.rb), (d.ra - d.rf) / 2});
+  return out;
+}
+
+std::vector<ProfileSegment> gear_profile_segments(const GearProfile& g, int samples_per_flank) {
+  require(samples_per_flank >= 2 && samples_per_flank <= 100000, "gear_outline",
+          "samples_per_flank", samples_per_flank, "[2, 100000]");
+  const GearDimensions d = gear_dimensions(g);
+  const int n = samples_per_flank;
+  const int n_fillet = std::max(4, n / 2), n_arc = std::max(2, n / 2);
+  const double rb = d.base_radius, ra = d.tip_radius, rf = d.root_radius, rho = d.fillet_radius;
+  const double psi_a = flank_half_angle(d, ra);
+  const double r_flank = rf + rho;  // where the fillet meets the flank
+  const double r_inv = std::max(rb, r_flank);
+  const double t0 = std::sqrt(std::max(r_inv * r_inv / (rb * rb) - 1, 0.0));
+  const double t1 = std::sqrt(ra * ra / (rb * rb) - 1);
+  // Fillet point for parameter t in [0, π/2] (0: on the flank, π/2: on the root circle).
+  auto fillet_point = [&](double t, double sign, double turn) {
+    const double r = rf + rho * (1 - std::sin(t));
+    const double th = flank_half_angle(d, r) + rho * (1 - std::cos(t)) / std::min(r, rb);
+    return polar(r, turn + sign * th);
+  };
+  const double theta_root = flank_half_angle(d, rf) + rho / std::min(rf, rb);
+  const Vec2 fillet_centre_0 =
+      polar(rf + rho, flank_half_angle(d, rf + rho) + rho / std::min(rf + rho, rb));
+
+  std::vector<ProfileSegment> out;
+  for (int k = 0; k < g.teeth; ++k) {
+    const double turn = k * d.pitch_angle;
+    const Eigen::Rotation2Dd rot(turn);
+    const Vec2 c_low = rot * Vec2(fillet_centre_0.x(), -fillet_centre_0.y());
+    const Vec2 c_up = rot * fillet_centre_0;
+    auto involute_points = [&](double sign, bool upward) {
+      ProfileSegment s{ProfileSegmentKind::Involute, {}, Vec2::Zero(), rb};
+      for (int i = 0; i < n; ++i) {
+        const double f = double(upward ? i : n - 1 - i) / (n - 1);
+        const double t = t0 + (t1 - t0) * f;
+        const double r = rb * std::sqrt(1 + t * t);
+        s.points.push_back(polar(r, turn + sign * flank_half_angle(d, r)));
+      }
+      return s;
+    };
+    // Lower side (θ < 0), from the root upwards.
+    ProfileSegment f_low{ProfileSegmentKind::Fillet, {}, c_low, rho};
+    for (int i = 0; i < n_fillet; ++i)
+      f_low.points.push_back(fillet_point(kPi / 2 * (1 - double(i) / (n_fillet - 1)), -1, turn));
+    if (rho > 0) push(out, std::move(f_low));
+    if (r_flank < rb)
+      push(out, {ProfileSegmentKind::Radial,
+                 {polar(r_flank, turn - d.base_half_angle), polar(rb, turn - d.base_half_angle)}});
+    push(out, involute_points(-1, true));
+    ProfileSegment tip{ProfileSegmentKind::Tip, {}, Vec2::Zero(), ra};
+    for (int i = 0; i < n_arc; ++i)
+      tip.points.push_back(polar(ra, turn - psi_a + 2 * psi_a * i / (n_arc - 1)));
+    push(out, std::move(tip));
+    // Upper side (θ > 0), downwards.
+    push(out, involute_points(+1, false));
+    if (r_flank < rb)
+      push(out, {ProfileSegmentKind::Radial,
+                 {polar(rb, turn + d.base_half_angle), polar(r_flank, turn + d.base_half_angle)}});
+    ProfileSegment f_up{ProfileSegmentKind::Fillet, {}, c_up, rho};
+    for (int i = 0; i < n_fillet; ++i)
+      f_up.points.push_back(fillet_point(kPi / 2 * double(i) / (n_fillet - 1), +1, turn));
+    if (rho > 0) push(out, std::move(f_up));
+    // Root arc across the tooth space to the next tooth.
+    ProfileSegment root{ProfileSegmentKind::Root, {}, Vec2::Zero(), rf};
+    const double a0 = turn + theta_root, a1 = turn + d.pitch_angle - theta_root;
+    if (a1 - a0 > 1e-12) {
+      for (int i = 0; i < n_arc; ++i)
+        root.points.push_back(polar(rf, a0 + (a1 - a0) * i / (n_arc - 1)));
+      push(out, std::move(root));
+    }
+  }
+  // Close exactly: the last segment ends where the first begins.
+  if (!out.empty()) out.back().points.back() = out.front().points.front();
+  return out;
+}
+
+std::vector<Vec2> gear_outline(const GearProfile& g, int samples_per_flank) {
+  return flatten(gear_profile_segments(g, samples_per_flank));
+}
+
+RackDimensions rack_dimensions(const RackProfile& r) {
+  const char* o = "rack";
+  require(std::isfinite(r.module) && r.module > 0 && r.module <= 1000, o, "module", r.module,
+          "0 < module <= 1000");
+  check_range(o, "teeth", r.teeth, 1, 10000);
+  check_range(o, "pressure_angle", r.pressure_angle, 10, 35);
+  check_range(o, "clearance", r.clearance, 0, 1);
+  check_range(o, "fillet", r.fillet, 0, 1);
+  const double m = r.module;
+  RackDimensions d;
+  d.pitch = kPi * m;
+  d.length = r.teeth * d.pitch;
+  d.pressure_angle = radians(r.pressure_angle);
+  const double tn = std::tan(d.pressure_angle);
+  // The tip must keep some width: s/2 − m tan α > 0.
+  const double bmax = d.pitch / 2 - 2 * m * tn;
+  require(std::isfinite(r.backlash) && r.backlash >= 0 && r.backlash < bmax, o, "backlash",
+          r.backlash, "0 <= backlash < " + format_number(bmax) + " (pointed teeth beyond it)");
+  require(std::isfinite(r.height) && r.height > (1 + r.clearance) * m, o, "height", r.height,
+          "height > " + format_number((1 + r.clearance) * m) +
+              " (the root line, (1 + clearance) * module below the pitch line, must stay above "
+              "the back)");
+  d.tooth_thickness = d.pitch / 2 - r.backlash;
+  d.pitch_line = r.height;
+  d.tip_line = r.height + m;
+  d.root_line = r.height - (1 + r.clearance) * m;
+  const double gap = d.pitch / 2 - d.tooth_thickness / 2 - (1 + r.clearance) * m * tn;
+  if (!(gap > 0))
+    throw_out_of_range(o, "clearance", r.clearance,
+                       "clearance < " +
+                           format_number((d.pitch / 2 - d.tooth_thickness / 2) / (m * tn) - 1) +
+                           " (the teeth meet at the root line)");
+  d.fillet_radius =
+      std::min({r.fillet * m, gap * std::cos(d.pressure_angle), (d.tip_line - d.root_line) / 2});
+  return d;
+}
+
+std::vector<ProfileSegment> rack_profile_segments(const RackProfile& r, int samples_per_flank) {
+  require(samples_per_flank >= 2 && samples_per_flank <= 100000, "rack_outline",
+          "samples_per_flank", samples_per_flank, "[2, 100000]");
+  const RackDimensions d = rack_dimensions(r);
+  const int n_fillet = std::max(4, samples_per_flank / 2);
+  const double m = r.module, tn = std::tan(d.pressure_angle), cs = std::cos(d.pressure_angle);
+  const double rho = d.fillet_radius, half_s = d.tooth_thickness / 2;
+  const double dedendum = d.pitch_line - d.root_line;
+  // Local abscissa u of the flank (u > 0 side) at height Y above the pitch line.
+  auto flank_u = [&](double Y) { return half_s - Y * tn; };
+  auto fillet_point = [&](double t, double xc, double sign) {
+    const double B = rho * (1 - std::sin(t)), A = rho * (1 - std::cos(t));
+    const double Y = -dedendum + B;
+    return Vec2(xc + sign * (flank_u(Y) + A / cs), d.pitch_line + Y);
+  };
+  const double u_root = flank_u(-dedendum) + rho / cs;
+  const double u_flank = flank_u(-dedendum + rho), u_tip = flank_u(m);
+  const double y_fc = d.root_line + rho;
+  const double u_fc = flank_u(-dedendum + rho) + rho / cs;
+
+  std::vector<ProfileSegment> out;
+  push(out, {ProfileSegmentKind::Line, {Vec2(0, 0), Vec2(d.length, 0)}});
+  push(out, {ProfileSegmentKind::Line, {Vec2(d.length, 0), Vec2(d.length, d.root_line)}});
+  double x_prev = d.length;  // where the root line to the left starts
+  for (int k = r.teeth - 1; k >= 0; --k) {
+    const double xc = (k + 0.5) * d.pitch;
+    push(out,
+         {ProfileSegmentKind::Root, {Vec2(x_prev, d.root_line), Vec2(xc + u_root, d.root_line)}});
+    ProfileSegment f_right{ProfileSegmentKind::Fillet, {}, Vec2(xc + u_fc, y_fc), rho};
+    for (int i = 0; i < n_fillet; ++i)
+      f_right.points.push_back(fillet_point(kPi / 2 * (1 - double(i) / (n_fillet - 1)), xc, +1));
+    if (rho > 0) push(out, std::move(f_right));
+    push(out, {ProfileSegmentKind::Radial,
+               {Vec2(xc + u_flank, d.root_line + rho), Vec2(xc + u_tip, d.tip_line)}});
+    push(out,
+         {ProfileSegmentKind::Tip, {Vec2(xc + u_tip, d.tip_line), Vec2(xc - u_tip, d.tip_line)}});
+    push(out, {ProfileSegmentKind::Radial,
+               {Vec2(xc - u_tip, d.tip_line), Vec2(xc - u_flank, d.root_line + rho)}});
+    ProfileSegment f_left{ProfileSegmentKind::Fillet, {}, Vec2(xc - u_fc, y_fc), rho};
+    for (int i = 0; i < n_fillet; ++i)
+      f_left.points.push_back(fillet_point(kPi / 2 * double(i) / (n_fillet - 1), xc, -1));
+    if (rho > 0) push(out, std::move(f_left));
+    x_prev = xc - u_root;
+  }
+  push(out, {ProfileSegmentKind::Root, {Vec2(x_prev, d.root_line), Vec2(0, d.root_line)}});
+  push(out, {ProfileSegmentKind::Line, {Vec2(0, d.root_line), Vec2(0, 0)}});
+  return out;
+}
+
+std::vector<Vec2> rack_outline(const RackProfile& r, int samples_per_flank) {
+  return flatten(rack_profile_segments(r, samples_per_flank));
+}
+
+double polygon_area(std::span<const Vec2> p) {
+  double a = 0;
+  for (std::size_t i = 0, n = p.size(); i < n; ++i) {
+    const Vec2& u = p[i];
+    const Vec2& v = p[(i + 1) % n];
+    a += u.x() * v.y() - v.x() * u.y();
+  }
+  return a / 2;
+}
+
+}  // namespace frep::model

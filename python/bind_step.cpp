@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: MIT
+// Python bindings of the BRep lowering and the STEP writer (built only with frep_step).
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "frep/error.hpp"
+#include "frep/exchange/brep.hpp"
+#include "frep/exchange/step_writer.hpp"
+
+namespace frep::python {
+namespace {
+
+using namespace pybind11::literals;
+
+exchange::BrepOptions brep_options(const std::string& mode, std::size_t face_budget,
+                                   double resolution, double mesh_error, int threads) {
+  exchange::BrepOptions o;
+  o.mode = exchange::parse_brep_mode(mode);
+  o.face_budget = face_budget;
+  o.mesh_resolution = resolution;
+  o.mesh_error = mesh_error;
+  o.threads = threads;
+  return o;
+}
+
+py::dict body_dict(const exchange::BrepBody& b) {
+  py::object color = py::none();
+  if (b.color) color = py::make_tuple((*b.color)[0], (*b.color)[1], (*b.color)[2]);
+  return py::dict("name"_a = b.name, "brep"_a = py::bytes(b.brep).attr("decode")("latin-1"),
+                  "exact"_a = b.exact, "mesh_reason"_a = b.mesh_reason, "solids"_a = b.solids,
+                  "faces"_a = b.faces, "triangles"_a = b.triangles, "mesh_error"_a = b.mesh_error,
+                  "volume"_a = b.volume, "bbox"_a = box_to_tuple(b.bbox), "color"_a = color);
+}
+
+}  // namespace
+
+void export_step(const std::string& path, const std::vector<exchange::Body>& bodies,
+                 double resolution) {
+  exchange::StepOptions o;
+  o.brep.mesh_resolution = resolution;
+  py::gil_scoped_release nogil;
+  exchange::write_step(path, bodies, o);
+}
+
+void bind_step(py::module_& m) {
+  m.def(
+      "to_brep",
+      [](const py::object& model, const std::string& mode, std::size_t face_budget,
+         double resolution, double mesh_error, int threads) {
+        const auto bodies = bodies_of(model, "shape");
+        const auto o = brep_options(mode, face_budget, resolution, mesh_error, threads);
+        std::vector<exchange::BrepBody> out;
+        {
+          py::gil_scoped_release nogil;
+          out = exchange::to_brep(bodies, o);
+        }
+        py::list result;
+        for (const auto& b : out) result.append(body_dict(b));
+        return result;
+      },
+      "model"_a, "mode"_a = "auto", "face_budget"_a = 20000, "resolution"_a = 0.0,
+      "mesh_error"_a = 0.0, "threads"_a = 0,
+      R"(The BRep of every body of `model` (a Shape, Body, list or FrepFile), as dicts: name,
+brep (OCCT BREP text: FreeCAD reads it with Part.Shape().importBrepFromString), exact, mesh_reason,
+solids, faces, triangles, mesh_error (mm), volume (mm^3), bbox, color.
+mode: 'exact' (refuse non-analytic bodies), 'mesh' or 'auto' (exact where analytic).
+face_budget: most planar faces of the mesh-based parts in total; resolution: mesher cell
+size in mm (<= 0: automatic); mesh_error: decimation tolerance in mm (<= 0: half a cell).
+Raises ValueError over the face budget, RuntimeError when the lowering fails.)");
+  m.def(
+      "brep_string",
+      [](const model::Shape& s, const std::string& mode, std::size_t face_budget,
+         double resolution) {
+        const auto o = brep_options(mode, face_budget, resolution, 0, 0);
+        std::string text;
+        {
+          py::gil_scoped_release nogil;
+          text = exchange::brep_string(s, o);
+        }
+        return text;
+      },
+      "shape"_a, "mode"_a = "auto", "face_budget"_a = 20000, "resolution"_a = 0.0,
+      "The OCCT BREP text of one shape (see to_brep for the options and failures).");
+  m.def("first_non_exact", &exchange::first_non_exact, "shape"_a,
+        "The kind name of the first node without an exact BRep lowering (e.g. 'round_union'), "
+        "or None when the whole shape lowers exactly.");
+  m.def(
+      "write_step",
+      [](const std::string& path, const py::object& model, const std::string& schema,
+         const std::string& mode, std::size_t face_budget, double resolution,
+         const std::string& name) {
+        exchange::StepOptions o;
+        o.schema = exchange::parse_step_schema(schema);
+        o.brep = brep_options(mode, face_budget, resolution, 0, 0);
+        o.name = name;
+        const auto bodies = bodies_of(model, "model");
+        exchange::StepReport r;
+        {
+          py::gil_scoped_release nogil;
+          r = exchange::write_step(path, bodies, o);
+        }
+        py::list bs;
+        for (const auto& b : r.bodies) bs.append(body_dict(b));
+        return py::dict("bodies"_a = bs, "bytes"_a = r.bytes, "seconds"_a = r.seconds);
+      },
+      "path"_a, "model"_a, "schema"_a = "ap214", "mode"_a = "auto", "face_budget"_a = 20000,
+      "resolution"_a = 0.0, "name"_a = "",
+      R"(Writes `model` to a STEP file (one named, coloured product per body; an assembly of
+several), never leaving a partial file. schema: 'ap214' or 'ap242'; mode, face_budget,
+resolution as in to_brep. Returns a report dict: bodies (without BREP text), bytes, seconds.)");
+}
+
+}  // namespace frep::python

@@ -1,0 +1,25 @@
+# SPDX-License-Identifier: MIT
+# The FreeCAD workbench in the real FreeCAD: headless (freecadcmd) and with the GUI under
+# xvfb-run. Each installs the workbench into a temporary HOME (scripts/install_workbench.sh).
+find_program(FREECADCMD_PROGRAM freecadcmd)
+find_program(FREECAD_PROGRAM freecad)
+find_program(XVFB_RUN_PROGRAM xvfb-run)
+if(NOT FREECADCMD_PROGRAM)
+  message(STATUS "freecadcmd not found: the FreeCAD workbench tests are not registered")
+  return()
+endif()
+
+set(driver ${CMAKE_CURRENT_SOURCE_DIR}/run_freecad.py)
+set(common --build-dir ${PROJECT_BINARY_DIR} --source-dir ${PROJECT_SOURCE_DIR})
+
+add_test(NAME freecad.features
+  COMMAND ${Python3_EXECUTABLE} ${driver} --mode cmd --timeout 360
+    --script ${CMAKE_CURRENT_SOURCE_DIR}/features_test.py ${common})
+set_tests_properties(freecad.features PROPERTIES TIMEOUT 400)
+
+if(FREECAD_PROGRAM AND XVFB_RUN_PROGRAM)
+  add_test(NAME freecad.gui
+    COMMAND ${Python3_EXECUTABLE} ${driver} --mode gui --timeout 360
+      --script ${CMAKE_CURRENT_SOURCE_DIR}/gui_test.py ${common})
+  set_tests_properties(freecad.gui PROPERTIES TIMEOUT 400)
+endif()

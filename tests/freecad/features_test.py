@@ -1,0 +1,337 @@
+# SPDX-License-Identifier: MIT
+"""Headless FreeCAD test of the frep workbench (run by run_freecad.py in freecadcmd): every
+part feature builds a valid shape whose volume and box agree with libfrep's own mesh; property
+changes, spreadsheet expressions, save and reopen, bad parameters, formulas, booleans, export.
+Writes {"ok", "checks", "failures", "log"} to $FREP_TEST_RESULT."""
+
+import json
+import os
+import time
+import traceback
+
+RESULT = os.environ.get("FREP_TEST_RESULT", "/tmp/frep_features_result.json")
+TMP = os.environ.get("FREP_TEST_TMP", "/tmp")
+state = {"ok": False, "checks": 0, "failures": [], "log": []}
+
+
+def check(cond, what):
+    state["checks"] += 1
+    if not cond:
+        state["failures"].append(what)
+    return cond
+
+
+def log(line):
+    state["log"].append(line)
+    progress(line)
+
+
+def progress(line):
+    """Appends a line to $FREP_TEST_RESULT.progress at once, so a hang shows where it was."""
+    with open(RESULT + ".progress", "a") as f:
+        f.write("%.1f %s\n" % (time.time(), line))
+
+
+def rel_close(a, b, tol):
+    return abs(a - b) <= tol * max(abs(a), abs(b), 1e-12)
+
+
+def coarse_resolution(shape):
+    """A CI-sized mesher cell for a model: 1/40 of its largest side."""
+    lo, hi = shape.bounds()
+    return max(h - l for l, h in zip(lo, hi)) / 40.0
+
+
+def mesh_reference(bodies, resolution):
+    """Volume and box of the bodies from libfrep's mesher (independent of the BRep path)."""
+    import frep
+
+    volume = 0.0
+    lo = [float("inf")] * 3
+    hi = [-float("inf")] * 3
+    for b in bodies:
+        # A thin body (a chain's plate) needs a cell of its own size.
+        lo_b, hi_b = b.shape.bounds()
+        thinnest = min(h - l for l, h in zip(lo_b, hi_b))
+        v, t = frep.mesh(b.shape, resolution=min(resolution, thinnest / 12.0))
+        volume += frep.mass_properties((v, t)).volume
+        lo = [min(a, float(x)) for a, x in zip(lo, v.min(axis=0))]
+        hi = [max(a, float(x)) for a, x in zip(hi, v.max(axis=0))]
+    return volume, lo, hi
+
+
+def check_against_reference(obj, bodies, resolution, name):
+    import frep
+
+    shape = obj.Shape
+    check(shape.isValid(), "%s: Shape.isValid()" % name)
+    check(not shape.isNull() and shape.Volume > 0, "%s: shape has a volume" % name)
+    expected_solids = sum(b["solids"] for b in frep.to_brep(
+        bodies, mode=obj.ShapeMode.lower(), resolution=resolution,
+        face_budget=int(obj.FaceBudget))) if hasattr(frep, "to_brep") else len(bodies)
+    check(len(shape.Solids) == expected_solids,
+          "%s: %d solids, expected %d" % (name, len(shape.Solids), expected_solids))
+    check(len(shape.Solids) >= len(bodies), "%s: at least one solid per body" % name)
+    vol, lo, hi = mesh_reference(bodies, resolution)
+    # The mesh and the BRep approximate the same solid: within a few cells' worth of volume.
+    check(rel_close(shape.Volume, vol, 0.04),
+          "%s: volume %.2f vs frep mesh %.2f mm^3" % (name, shape.Volume, vol))
+    bb = shape.BoundBox
+    got_lo = (bb.XMin, bb.YMin, bb.ZMin)
+    got_hi = (bb.XMax, bb.YMax, bb.ZMax)
+    tol = 2.5 * resolution + 1e-3
+    ok = all(abs(a - b) <= tol for a, b in zip(got_lo + got_hi, tuple(lo) + tuple(hi)))
+    check(ok, "%s: bbox %s-%s vs frep mesh %s-%s (tol %.3g)" % (
+        name, [round(x, 3) for x in got_lo], [round(x, 3) for x in got_hi],
+        [round(x, 3) for x in lo], [round(x, 3) for x in hi], tol))
+    check(abs(obj.Volume - shape.Volume) <= 1e-6 * shape.Volume + 1e-9,
+          "%s: Volume output property" % name)
+    log("%s (%s): %d solids, %d faces, volume %.1f (mesh %.1f) mm^3, mass %.4g kg"
+        % (name, obj.ShapeMode, len(shape.Solids), len(shape.Faces), shape.Volume, vol, obj.Mass))
+
+
+def is_invalid(obj):
+    return "Invalid" in obj.State or "Error" in obj.State
+
+
+def run():
+    import FreeCAD as App
+
+    import frep
+    import freecad.frep as fw
+    from freecad.frep import feature
+
+    t0 = time.time()
+    doc = App.newDocument("frep_test")
+    specs = frep.parts()
+    check(len(specs) > 0, "frep.parts() is not empty")
+    objects = {}
+    resolutions = {}
+    for spec in specs:
+        name = spec["name"]
+        obj = fw.make(doc, name)
+        bodies = frep.part(name)
+        whole = frep.union(*[b.shape for b in bodies])
+        res = coarse_resolution(whole)
+        obj.Resolution = res
+        obj.FaceBudget = 20000
+        # Exact where analytic, except kinds whose exact BRep libfrep measures slowly today
+        # (adaptive volume integration of spheres, quadrics and helical sweeps: 30-200 s).
+        slow = any(k in whole.debug_string() for k in ("sphere", "quadric", "helical_sweep"))
+        exact = hasattr(frep, "first_non_exact") and frep.first_non_exact(whole) is None
+        obj.ShapeMode = "Auto" if exact and not slow else "Mesh"
+        resolutions[name] = res
+        objects[name] = obj
+        # Every parameter is a property, CamelCase and unit-typed.
+        for p in spec["params"]:
+            prop = feature.property_name(spec, p["name"])
+            check(prop in obj.PropertiesList, "%s: property %s" % (name, prop))
+            kind = obj.getTypeIdOfProperty(prop)
+            want = ("App::PropertyIntegerConstraint" if p["integer"] else
+                    ("App::PropertyLength", "App::PropertyDistance") if p["unit"] == "mm" else
+                    "App::PropertyAngle" if p["unit"] == "deg" else
+                    "App::PropertyFloatConstraint")
+            check(kind in (want if isinstance(want, tuple) else (want,)),
+                  "%s: %s is %s, expected %s" % (name, prop, kind, want))
+    doc.recompute()
+    log("created and recomputed %d part features in %.1f s" % (len(objects), time.time() - t0))
+    for name, obj in objects.items():
+        check(not is_invalid(obj), "%s: recompute error: %s" % (name, obj.Error))
+        if not is_invalid(obj):
+            check_against_reference(obj, frep.part(name), resolutions[name], name)
+
+    # Material: sets density and mass.
+    any_obj = next(iter(objects.values()))
+    any_obj.Material = "aluminium_6061"
+    doc.recompute()
+    alu = frep.material("aluminium_6061")
+    check(rel_close(any_obj.Density, alu.density, 1e-9), "Material sets Density")
+    check(rel_close(any_obj.Mass, any_obj.Shape.Volume * 1e-9 * alu.density, 1e-6),
+          "Mass = volume x density (%g kg)" % any_obj.Mass)
+
+    # A property change changes the volume (the first parameter that rebuilds and changes it).
+    changed = False
+    for name, obj in objects.items():
+        spec = feature.part_spec(name)
+        for p in spec["params"]:
+            prop = feature.property_name(spec, p["name"])
+            before = obj.Shape.Volume
+            old = feature.property_value(obj, prop)
+            new = old + 0.25 * (p["hi"] - old) if p["hi"] - old > 1e-9 else old - 0.25 * (old - p["lo"])
+            if p["integer"]:
+                new = int(round(new)) if int(round(new)) != int(old) else int(old) + 1
+                if new > p["hi"]:
+                    continue
+            setattr(obj, prop, new)
+            doc.recompute()
+            if is_invalid(obj):  # a combination the range cannot say; put it back
+                setattr(obj, prop, int(old) if p["integer"] else old)
+                doc.recompute()
+                continue
+            if not rel_close(obj.Shape.Volume, before, 1e-4):
+                log("%s.%s %g -> %g: volume %.1f -> %.1f" % (name, prop, old, new, before,
+                                                             obj.Shape.Volume))
+                changed = True
+                setattr(obj, prop, int(old) if p["integer"] else old)
+                doc.recompute()
+                break
+        if changed:
+            break
+    with_params = [n for n in objects if feature.part_spec(n)["params"]]
+    if with_params:
+        check(changed, "some parameter change changed a part's volume")
+
+    # A formula feature, and the same change through a spreadsheet cell bound to a property.
+    formula = fw.make_formula(doc, 'param r = 6 in [1, 30]  # mm: radius\nexport sphere(r) as "ball"\n')
+    formula.Resolution = 0.4
+    doc.recompute()
+    check(not is_invalid(formula), "formula recompute: %s" % formula.Error)
+    check(rel_close(formula.Shape.Volume, 4 / 3 * 3.141592653589793 * 216, 0.02),
+          "formula ball volume %.1f" % formula.Shape.Volume)
+
+    sheet = doc.addObject("Spreadsheet::Sheet", "Params")
+    target = None
+    for name, obj in objects.items():
+        spec = feature.part_spec(name)
+        for p in spec["params"]:
+            if p["unit"] == "mm" and not p["integer"] and p["hi"] > p["default"]:
+                target = (obj, feature.property_name(spec, p["name"]), p)
+                break
+        if target:
+            break
+    if target:
+        obj, prop, p = target
+        value = p["default"] + 0.1 * (p["hi"] - p["default"])
+        sheet.set("A1", "%r" % value)
+        doc.recompute()
+        obj.setExpression(prop, "Params.A1")
+        doc.recompute()
+        check(abs(feature.property_value(obj, prop) - value) < 1e-6,
+              "spreadsheet drives %s.%s (%g)" % (obj.Name, prop, feature.property_value(obj, prop)))
+        v1 = obj.Shape.Volume
+        sheet.set("A1", "%r" % p["default"])
+        doc.recompute()
+        check(abs(feature.property_value(obj, prop) - p["default"]) < 1e-6,
+              "spreadsheet change reaches %s" % prop)
+        check(not is_invalid(obj), "recompute after spreadsheet change: %s" % obj.Error)
+        log("spreadsheet: %s.%s bound to Params.A1; volume %.1f -> %.1f" % (
+            obj.Name, prop, v1, obj.Shape.Volume))
+    else:
+        # Parameterless catalogue: bind the formula's text-free Resolution instead.
+        sheet.set("A1", "0.5")
+        doc.recompute()
+        formula.setExpression("Resolution", "Params.A1")
+        doc.recompute()
+        check(abs(feature.property_value(formula, "Resolution") - 0.5) < 1e-9,
+              "spreadsheet drives Formula.Resolution")
+
+    # A bad parameter keeps the last good shape and marks the feature in error.
+    bad_target = None
+    for name, obj in objects.items():
+        spec = feature.part_spec(name)
+        for p in spec["params"]:
+            if p["unit"] in ("mm", "deg") and not p["integer"] and p["hi"] < 1e9:
+                if obj.getTypeIdOfProperty(feature.property_name(spec, p["name"])) != "App::PropertyLength" \
+                        or p["hi"] > 0:
+                    bad_target = (obj, feature.property_name(spec, p["name"]), p)
+                    break
+        if bad_target:
+            break
+    if bad_target:
+        obj, prop, p = bad_target
+        # The spreadsheet test may have bound this property: unbind it first.
+        if any(path.lstrip(".") == prop for path, _ in obj.ExpressionEngine):
+            obj.setExpression(prop, None)
+        good_volume = obj.Shape.Volume
+        old = feature.property_value(obj, prop)
+        setattr(obj, prop, p["hi"] * 3 + 10)
+        doc.recompute()
+        check(is_invalid(obj), "bad %s marks %s invalid" % (prop, obj.Name))
+        check(p["name"] in obj.Error and "out of range" in obj.Error,
+              "error message names the parameter: %r" % obj.Error)
+        check(obj.Shape.isValid() and rel_close(obj.Shape.Volume, good_volume, 1e-9),
+              "bad parameter keeps the last good shape")
+        setattr(obj, prop, old)
+        doc.recompute()
+        check(not is_invalid(obj) and obj.Error == "", "fixing the parameter clears the error")
+        log("bad parameter: %s.%s -> %r" % (obj.Name, prop, obj.Error))
+    good_volume = formula.Shape.Volume
+    formula.Text = "sphere(-2)"
+    doc.recompute()
+    check(is_invalid(formula), "bad formula marks the feature invalid")
+    check("-2" in formula.Error, "formula error message: %r" % formula.Error)
+    check(rel_close(formula.Shape.Volume, good_volume, 1e-9), "bad formula keeps the shape")
+    formula.Text = 'param r = 6 in [1, 30]\nexport sphere(r) as "ball"\n'
+    doc.recompute()
+    check(not is_invalid(formula), "formula fixed")
+
+    # Booleans and blends of two frep features combine their models.
+    a = fw.make_formula(doc, "box(20, 20, 4)", "PlateA")
+    b = fw.make_formula(doc, "cylinder(4, 14)", "PegB")
+    for o in (a, b):
+        o.Resolution = 0.5
+    union = fw.make_boolean(doc, "Union", a, b)
+    blend = fw.make_boolean(doc, "RoundUnion", a, b, radius=1.5)
+    diff = fw.make_boolean(doc, "Difference", a, b)
+    for o in (union, blend, diff):
+        o.Resolution = 0.5
+    doc.recompute()
+    for o in (union, blend, diff):
+        check(not is_invalid(o) and o.Shape.isValid(), "%s recompute: %s" % (o.Name, o.Error))
+    pi = 3.141592653589793
+    check(rel_close(union.Shape.Volume, 1600 + pi * 16 * 12, 0.02),
+          "union volume %.1f" % union.Shape.Volume)
+    check(rel_close(diff.Shape.Volume, 1600 - pi * 16 * 2, 0.02), "difference volume %.1f"
+          % diff.Shape.Volume)
+    check(blend.Shape.Volume > union.Shape.Volume, "a round union adds a fillet")
+    b.Placement = App.Placement(App.Vector(5, 0, 0), App.Rotation())
+    doc.recompute()
+    check(abs(union.Shape.BoundBox.XMax - 10.0) < 0.3 and abs(union.Shape.BoundBox.ZMax - 14) < 0.3,
+          "boolean follows the tool's placement")
+
+    # Export through the module's writers.
+    formats = frep.export_formats()
+    for ext in (".step", ".stl", ".3mf", ".scad"):
+        if ext not in formats:
+            log("export %s: not in this module" % ext)
+            continue
+        path = os.path.join(TMP, "export" + ext)
+        fw.export([union, formula], path, resolution=1.0)
+        check(os.path.exists(path) and os.path.getsize(path) > 100, "export %s" % ext)
+    if ".step" in formats:
+        import Part
+
+        s = Part.read(os.path.join(TMP, "export.step"))
+        check(s.isValid() and len(s.Solids) == 2, "STEP reads back as 2 solids (%d)" % len(s.Solids))
+
+    # Save, close, reopen, recompute: proxies come back with their type and shapes.
+    saved = {o.Name: (type(o.Proxy).__name__, o.Shape.Volume, len(o.Shape.Solids))
+             for o in doc.Objects if feature.is_frep_feature(o) and not is_invalid(o)}
+    path = os.path.join(TMP, "frep_test.FCStd")
+    doc.saveAs(path)
+    App.closeDocument(doc.Name)
+    doc = App.openDocument(path)
+    for name, (kind, volume, solids) in saved.items():
+        obj = doc.getObject(name)
+        check(obj is not None and type(obj.Proxy).__name__ == kind
+              and type(obj.Proxy).__module__ == "freecad.frep.feature",
+              "%s reopens with a %s proxy (%s)" % (name, kind, type(getattr(obj, "Proxy", None))))
+        obj.touch()
+    doc.recompute()
+    for name, (kind, volume, solids) in saved.items():
+        obj = doc.getObject(name)
+        check(not is_invalid(obj) and obj.Shape.isValid(), "%s recomputes after reopen" % name)
+        check(rel_close(obj.Shape.Volume, volume, 1e-6) and len(obj.Shape.Solids) == solids,
+              "%s: same shape after reopen (%.2f vs %.2f)" % (name, obj.Shape.Volume, volume))
+    log("total %.1f s" % (time.time() - t0))
+
+
+try:
+    run()
+    state["ok"] = not state["failures"]
+except Exception:
+    state["failures"].append("exception:\n" + traceback.format_exc())
+with open(RESULT, "w") as f:
+    json.dump(state, f, indent=1)
+print("frep features test: %d checks, %d failures" % (state["checks"], len(state["failures"])))
+os._exit(0)

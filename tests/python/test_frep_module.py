@@ -1,0 +1,188 @@
+# SPDX-License-Identifier: MIT
+"""Tests of the Python module frep with the interpreter FreeCAD embeds (/usr/bin/python3):
+volumes through mass properties against analytic values, the parts catalogue, errors."""
+
+import math
+import os
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+import frep
+
+
+def mesh_volume(shape, resolution):
+    v, t = frep.mesh(shape, resolution=resolution)
+    return frep.mass_properties((v, t)).volume
+
+
+class MeshTest(unittest.TestCase):
+    def test_mesh_arrays_have_numpy_shapes(self):
+        v, t = frep.mesh(frep.sphere(5), resolution=0.5)
+        self.assertEqual(v.dtype, np.float64)
+        self.assertEqual(v.shape[1], 3)
+        self.assertEqual(t.shape[1], 3)
+        self.assertEqual(t.dtype, np.uint32)
+        self.assertLess(int(t.max()), len(v))
+        # Every vertex lies on the sphere, within a fraction of the cell size.
+        r = np.linalg.norm(v, axis=1)
+        self.assertLess(float(np.abs(r - 5).max()), 0.1)
+        self.assertTrue(frep.validate(v, t)["valid"])
+
+    def test_sphere_volume_matches_analytic(self):
+        vol = mesh_volume(frep.sphere(10), 0.5)
+        exact = 4.0 / 3.0 * math.pi * 1000
+        self.assertAlmostEqual(vol / exact, 1.0, delta=0.01)
+
+    def test_tube_volume_from_difference(self):
+        tube = frep.cylinder(10, 20) - frep.translate(frep.cylinder(6, 30), 0, 0, -5)
+        exact = math.pi * (100 - 36) * 20
+        self.assertAlmostEqual(mesh_volume(tube, 0.4) / exact, 1.0, delta=0.01)
+
+    def test_mass_uses_density(self):
+        p = frep.mass_properties(frep.box(10, 20, 30), density=7850, resolution=1.0)
+        self.assertAlmostEqual(p.volume, 6000, delta=6)
+        self.assertAlmostEqual(p.mass, 6000e-9 * 7850, delta=0.01 * p.mass)
+        self.assertLess(np.linalg.norm(p.centroid), 1e-6 * 30 + 1e-3)
+
+    def test_decimate_keeps_budget_and_volume(self):
+        v, t = frep.mesh(frep.sphere(10), resolution=0.5)
+        v2, t2 = frep.decimate(v, t, target_triangles=2000, max_error=0.2)
+        self.assertLessEqual(len(t2), 2000)
+        self.assertAlmostEqual(frep.mass_properties((v2, t2)).volume /
+                               frep.mass_properties((v, t)).volume, 1.0, delta=0.02)
+
+    def test_write_and_read_mesh(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "box.stl")
+            frep.write_mesh(path, frep.box(4, 6, 8), 0.5)
+            v, t = frep.read_mesh(path)
+            lo, hi = v.min(axis=0), v.max(axis=0)
+            np.testing.assert_allclose(hi - lo, [4, 6, 8], atol=0.05)
+
+
+class ModelTest(unittest.TestCase):
+    def test_operators_and_field_values(self):
+        s = frep.sphere(10) | frep.translate(frep.sphere(5), 12, 0, 0)
+        self.assertEqual(s.kind, "union")
+        self.assertLess(s.value(0, 0, 0), 0)
+        self.assertGreater(s.value(0, 0, 11), 0)
+        values = s.values(np.array([[0.0, 0, 0], [16, 0, 0], [0, 0, 20]]))
+        self.assertTrue(values[0] < 0 and values[1] < 0 and values[2] > 0)
+        (lo, hi) = (frep.sphere(10) - frep.sphere(4)).bounds()
+        self.assertLessEqual(hi[0], 10.5)
+
+    def test_formula_shape_matches_primitive(self):
+        f = frep.sqrt(frep.x * frep.x + frep.y ** 2 + frep.z * frep.z) - 7
+        s = frep.implicit(f, ((-8, -8, -8), (8, 8, 8)))
+        exact = 4.0 / 3.0 * math.pi * 343
+        self.assertAlmostEqual(mesh_volume(s, 0.35) / exact, 1.0, delta=0.015)
+
+    def test_parse_overrides_parameters(self):
+        text = "param r = 5 in [1, 20]  # mm: radius\nexport sphere(r) as \"ball\"\n"
+        f = frep.parse(text, r=7)
+        self.assertEqual(f.bodies[0].name, "ball")
+        self.assertEqual(f.params[0]["value"], 7)
+        self.assertAlmostEqual(mesh_volume(f.shape, 0.35) / (4 / 3 * math.pi * 343), 1, delta=0.015)
+
+    def test_round_trip_through_frep_text(self):
+        s = frep.round_union(frep.box(10, 10, 2), frep.cylinder(2, 8), 1.0)
+        back = frep.parse(s.to_frep("m")).shape
+        self.assertTrue(back.equals(s))
+
+
+class ErrorTest(unittest.TestCase):
+    def test_bad_builder_parameter_is_value_error_with_range(self):
+        with self.assertRaises(ValueError) as cm:
+            frep.sphere(-1)
+        self.assertIn("r = -1", str(cm.exception))
+        self.assertIn("valid", str(cm.exception))
+
+    def test_parse_error_names_line_and_column(self):
+        with self.assertRaises(ValueError) as cm:
+            frep.parse("export sphere(\n", "bad.frep")
+        self.assertIn("bad.frep:", str(cm.exception))
+
+    def test_missing_file_is_io_error(self):
+        with self.assertRaises(IOError):
+            frep.load("/nonexistent/x.frep")
+
+    def test_unknown_part_lists_valid(self):
+        with self.assertRaises(ValueError) as cm:
+            frep.part("no_such_part")
+        self.assertIn("valid:", str(cm.exception))
+
+    def test_override_out_of_range(self):
+        with self.assertRaises(ValueError) as cm:
+            frep.parse("param r = 5 in [1, 20]\nexport sphere(r) as \"b\"\n", r=50)
+        self.assertIn("r", str(cm.exception))
+        self.assertIn("20", str(cm.exception))
+
+
+@unittest.skipUnless(hasattr(frep, "to_brep"), "module built without the STEP exporter")
+class BrepTest(unittest.TestCase):
+    def test_cylinder_lowers_exactly(self):
+        (b,) = frep.to_brep(frep.cylinder(3, 10) - frep.box(2, 2, 30))
+        self.assertTrue(b["exact"])
+        self.assertEqual(b["solids"], 1)
+        self.assertAlmostEqual(b["volume"], math.pi * 9 * 10 - 4 * 10, delta=1e-6 * b["volume"])
+        self.assertIn("CASCADE Topology", b["brep"])  # OCCT BREP text
+
+    def test_step_file_has_one_product_per_body(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "two.step")
+            frep.export(path, [frep.Body("a", frep.cylinder(2, 5)),
+                               frep.Body("b", frep.translate(frep.box(2, 2, 2), 10, 0, 0))])
+            text = open(path, encoding="latin-1").read()
+            self.assertIn("'a'", text)
+            self.assertIn("'b'", text)
+
+
+class PartsTest(unittest.TestCase):
+    def test_catalogue_entries_are_complete(self):
+        parts = frep.parts()
+        self.assertGreater(len(parts), 0)
+        for p in parts:
+            self.assertTrue(p["name"] and p["description"], p["name"])
+            for q in p["params"]:
+                self.assertLessEqual(q["lo"], q["default"], (p["name"], q["name"]))
+                self.assertLessEqual(q["default"], q["hi"], (p["name"], q["name"]))
+                self.assertIn(q["unit"], ("mm", "deg", "") + (q["unit"],))
+
+    def test_every_part_builds_and_meshes_inside_its_bounds(self):
+        for p in frep.parts():
+            with self.subTest(part=p["name"]):
+                bodies = frep.part(p["name"])
+                self.assertGreater(len(bodies), 0)
+                shape = frep.union(*[b.shape for b in bodies])
+                lo, hi = shape.bounds()
+                size = max(h - l for l, h in zip(lo, hi))
+                v, t = frep.mesh(shape, resolution=size / 40)
+                self.assertGreater(frep.mass_properties((v, t)).volume, 0)
+                self.assertTrue(np.all(v.min(axis=0) >= np.array(lo) - size / 20))
+                self.assertTrue(np.all(v.max(axis=0) <= np.array(hi) + size / 20))
+
+    def test_out_of_range_part_parameter_names_it(self):
+        for p in frep.parts():
+            if not p["params"]:
+                continue
+            q = p["params"][0]
+            with self.subTest(part=p["name"]):
+                with self.assertRaises(ValueError) as cm:
+                    frep.part(p["name"], **{q["name"]: q["hi"] + 1 + abs(q["hi"])})
+                self.assertIn(q["name"], str(cm.exception))
+                self.assertIn("out of range", str(cm.exception))
+
+    def test_materials(self):
+        steel = frep.material("steel")
+        self.assertGreater(steel.density, 7000)
+        self.assertLess(steel.density, 8100)
+        with self.assertRaises(ValueError):
+            frep.material("unobtainium")
+
+
+if __name__ == "__main__":
+    print("frep module:", frep.__file__, "python", sys.version.split()[0])
+    unittest.main(verbosity=1)

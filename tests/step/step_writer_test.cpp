@@ -1,0 +1,203 @@
+// SPDX-License-Identifier: MIT
+// write_step: files read back with STEPControl_Reader / STEPCAFControl_Reader (solids, names,
+// colours, volume, bbox, face types), schemas and units, silence, and no partial files.
+#include "frep/exchange/step_writer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "frep/error.hpp"
+#include "frep/model.hpp"
+#include "frep/parts/material.hpp"
+#include "frep/parts/samples.hpp"
+#include "step_read.hpp"
+
+namespace frep::exchange {
+namespace {
+
+using namespace frep::model;
+namespace fs = std::filesystem;
+constexpr double kPi = 3.14159265358979323846;
+
+class StepFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("frep_step_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::size_t files_in_dir() const {
+    return std::size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
+  }
+  static std::string read_text(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  fs::path dir_;
+};
+
+// The bearing of the paper as separate bodies: races and balls with their own materials.
+std::vector<Body> bearing_bodies() {
+  const double bore = 20, outside = 47, width = 14, ball_r = 3, pitch_r = (bore + outside) / 4;
+  const Shape groove = translate(torus(pitch_r, ball_r + 0.2), 0, 0, width / 2);
+  const Shape outer =
+      subtract({cylinder(outside / 2, width), cylinder(pitch_r + 2, width + 2), groove});
+  const Shape inner = subtract({cylinder(pitch_r - 2, width), cylinder(bore / 2, width), groove});
+  const Shape balls = polar_array(translate(sphere(ball_r), pitch_r, 0, width / 2), 15);
+  parts::Material steel = *parts::find_material("steel");
+  parts::Material brass = *parts::find_material("brass");
+  return {{"outer_race", outer, steel, ""},
+          {"inner_race", inner, steel, ""},
+          {"balls", balls, brass, ""}};
+}
+
+TEST_F(StepFiles, BearingIsAnAssemblyOfNamedColouredProducts) {
+  const fs::path p = dir_ / "bearing.step";
+  const auto bodies = bearing_bodies();
+  const StepReport rep = write_step(p, bodies);
+  EXPECT_EQ(rep.bytes, fs::file_size(p));
+  EXPECT_GT(rep.seconds, 0);
+  ASSERT_EQ(rep.bodies.size(), 3u);
+  for (const auto& b : rep.bodies) {
+    EXPECT_TRUE(b.exact) << b.name;
+    EXPECT_TRUE(b.brep.empty());
+  }
+  const test::ReadStep r = test::read_step(p);
+  EXPECT_EQ(r.roots, 1u);
+  EXPECT_EQ(r.top_name, "bearing");
+  EXPECT_EQ(r.plain_solids, 17u);
+  ASSERT_EQ(r.parts.size(), 3u);
+  std::map<std::string, const test::ReadShape*> by_name;
+  for (const auto& part : r.parts) by_name[part.name] = &part;
+  ASSERT_EQ(by_name.count("outer_race"), 1u);
+  ASSERT_EQ(by_name.count("inner_race"), 1u);
+  ASSERT_EQ(by_name.count("balls"), 1u);
+  const auto& balls = *by_name["balls"];
+  EXPECT_TRUE(balls.valid);
+  EXPECT_EQ(balls.solids, 15u);
+  EXPECT_NEAR(balls.volume, 15 * 4.0 / 3 * kPi * 27, 1e-3 * 15 * 4.0 / 3 * kPi * 27);
+  EXPECT_EQ(balls.face_types.at("sphere"), 15u);
+  EXPECT_NEAR(balls.bbox.hi.z(), 10, 1e-3);
+  EXPECT_NEAR(balls.bbox.lo.z(), 4, 1e-3);
+  for (const char* race : {"outer_race", "inner_race"}) {
+    const auto& s = *by_name[race];
+    EXPECT_TRUE(s.valid) << race;
+    EXPECT_EQ(s.solids, 1u) << race;
+    EXPECT_GE(s.face_types.at("torus"), 1u) << race;
+    EXPECT_EQ(s.face_types.count("bspline"), 0u) << race;
+    EXPECT_LE(s.face_types.at("plane"), 4u) << race;
+  }
+  EXPECT_NEAR(by_name["outer_race"]->bbox.hi.x(), 23.5, 1e-3);
+  EXPECT_NEAR(by_name["inner_race"]->bbox.lo.x(), -14.75, 1e-3);
+  // Colours of the materials.
+  ASSERT_TRUE(balls.color.has_value());
+  const auto brass = parts::find_material("brass")->color;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR((*balls.color)[i], brass[i], 1e-3);
+  ASSERT_TRUE(by_name["outer_race"]->color.has_value());
+  const auto steel = parts::find_material("steel")->color;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR((*by_name["outer_race"]->color)[i], steel[i], 1e-3);
+}
+
+TEST_F(StepFiles, SchemaAndMillimetresAreInTheHeader) {
+  const std::vector<Body> one = {{"plate", box(10, 20, 3), std::nullopt, ""}};
+  write_step(dir_ / "a.step", one);
+  const std::string a = read_text(dir_ / "a.step");
+  EXPECT_NE(a.find("AUTOMOTIVE_DESIGN"), std::string::npos);  // AP214
+  EXPECT_NE(a.find(".MILLI."), std::string::npos);
+  EXPECT_NE(a.find("'plate'"), std::string::npos);
+  StepOptions o;
+  o.schema = parse_step_schema("AP242");
+  write_step(dir_ / "b.stp", one, o);
+  const std::string b = read_text(dir_ / "b.stp");
+  EXPECT_NE(b.find("AP242_MANAGED_MODEL_BASED_3D_ENGINEERING"), std::string::npos);
+  EXPECT_EQ(b.find("AUTOMOTIVE_DESIGN"), std::string::npos);
+  const auto r = test::read_step(dir_ / "b.stp");
+  ASSERT_EQ(r.parts.size(), 1u);
+  EXPECT_EQ(r.parts[0].name, "plate");
+  EXPECT_NEAR(r.parts[0].volume, 600, 1e-6 * 600);
+  EXPECT_NEAR(r.parts[0].bbox.hi.y(), 10, 1e-6);
+}
+
+TEST_F(StepFiles, WritingPrintsNothingOnStdout) {
+  ::testing::internal::CaptureStdout();
+  write_step(dir_ / "q.step", {{"ball", sphere(2), std::nullopt, ""}});
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(out, "");
+}
+
+TEST_F(StepFiles, MeshBasedBodyReadsBackWithinTheMeshError) {
+  const Shape rivet = parts::find_sample("rivet")->build();
+  const fs::path p = dir_ / "rivet.step";
+  StepOptions o;
+  o.brep.mode = BrepMode::Mesh;
+  const StepReport rep = write_step(p, {{"rivet", rivet, std::nullopt, ""}}, o);
+  ASSERT_EQ(rep.bodies.size(), 1u);
+  const BrepBody& b = rep.bodies[0];
+  EXPECT_FALSE(b.exact);
+  EXPECT_EQ(b.mesh_reason, "mesh mode");
+  EXPECT_LE(b.triangles, 20000u);
+  const auto r = test::read_step(p);
+  ASSERT_EQ(r.parts.size(), 1u);
+  EXPECT_TRUE(r.parts[0].valid);
+  EXPECT_EQ(r.parts[0].solids, 1u);
+  EXPECT_NEAR(r.parts[0].volume, b.volume, 1e-6 * b.volume);
+  // The fillet only adds material to shaft + head, and at most a ring of radius 0.5 around
+  // the joint circle (r = 2); both bounds widen by the mesh error times the area.
+  const double sharp = kPi * 4 * 12 + kPi * 3 / 3 * (16 + 8 + 4);
+  const double area = 2 * kPi * 2 * 12 + kPi * (16 + 4) + kPi * (4 + 2) * std::sqrt(9.0 + 4);
+  const double slack = area * b.mesh_error;
+  EXPECT_GT(r.parts[0].volume, sharp - slack);
+  EXPECT_LT(r.parts[0].volume, sharp + 2 * kPi * 2.25 * 0.25 + slack);
+  // Sharp rims of a mesh-based body may be chamfered by up to a mesh cell (15/40 mm).
+  EXPECT_NEAR(r.parts[0].bbox.hi.z(), 15, 0.375);
+  EXPECT_NEAR(r.parts[0].bbox.hi.x(), 4, 0.375);
+}
+
+TEST_F(StepFiles, RefusalLeavesNoFileAndKeepsTheOldOne) {
+  const fs::path p = dir_ / "handle.step";
+  {
+    std::ofstream old(p);
+    old << "old";
+  }
+  StepOptions o;
+  o.brep.face_budget = 40;
+  const Shape handle = parts::find_sample("handle")->build();
+  EXPECT_THROW(write_step(p, {{"handle", handle, std::nullopt, ""}}, o), Error);
+  EXPECT_EQ(read_text(p), "old");
+  EXPECT_EQ(files_in_dir(), 1u);  // no temporary file left
+  o.brep.mode = BrepMode::Exact;
+  EXPECT_THROW(write_step(dir_ / "new.step", {{"handle", handle, std::nullopt, ""}}, o), Error);
+  EXPECT_FALSE(fs::exists(dir_ / "new.step"));
+  EXPECT_EQ(files_in_dir(), 1u);
+}
+
+TEST_F(StepFiles, BadArgumentsAreOneLineErrors) {
+  EXPECT_THROW(write_step(dir_ / "x.step", {}), Error);
+  try {
+    write_step(dir_ / "no" / "x.step", {{"b", sphere(1), std::nullopt, ""}});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::Io);
+    EXPECT_NE(std::string(e.what()).find("no folder"), std::string::npos);
+  }
+  try {
+    parse_step_schema("ap203");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("valid: ap214, ap242"), std::string::npos);
+  }
+  EXPECT_THROW(write_step(dir_ / "h.step", {{"h", half_space(Vec3(0, 0, 1), 0), std::nullopt, ""}}),
+               Error);
+  EXPECT_EQ(files_in_dir(), 0u);
+}
+
+}  // namespace
+}  // namespace frep::exchange
