@@ -10,11 +10,17 @@
 // onto it. Every new triangle is tested against every live triangle whose box it meets, so an
 // edit that could make the mesh intersect itself is skipped; topology stays a closed manifold
 // because a fan keeps its patch's boundary and a flip keeps its quad's.
+//
+// Speed: the pass touches every triangle only a few times, in order: one scan (split over the
+// threads) finds the runs of triangles of one cell and tests each for bending, and later scans
+// look cells up per run, not per triangle, in flat open-addressing maps. Only the few cells
+// near a feature get triangle lists, and the mesh is compacted in place.
 #include "sharpen.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <thread>
@@ -22,6 +28,7 @@
 #include <unordered_set>
 
 #include "frep/field/gradient_eval.hpp"
+#include "huge_pages.hpp"
 #include "triangle_overlap.hpp"
 
 namespace frep::mesh::detail {
@@ -44,14 +51,80 @@ std::array<std::int64_t, 3> unpack(CellKey key) {
           std::int64_t(key >> 42 & kAxisMask)};
 }
 
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+// Open-addressing map from 64-bit keys (never all ones) to indices: no node per entry, so
+// millions of lookups stay cheap.
+class FlatMap {
+ public:
+  explicit FlatMap(std::size_t expected = 0) {
+    std::size_t cap = 64;
+    while (cap < 2 * expected) cap *= 2;
+    keys_.assign(cap, kEmpty);
+    values_.assign(cap, 0);
+    mask_ = cap - 1;
+  }
+  /// The value stored for `key`, or kNone.
+  std::uint32_t find(std::uint64_t key) const {
+    for (std::size_t s = slot(key);; s = (s + 1) & mask_) {
+      if (keys_[s] == key) return values_[s];
+      if (keys_[s] == kEmpty) return kNone;
+    }
+  }
+  /// The value stored for `key`, storing `value` first when the key is new.
+  std::uint32_t find_or_insert(std::uint64_t key, std::uint32_t value) {
+    if (2 * (size_ + 1) > keys_.size()) grow();
+    std::size_t s = slot(key);
+    for (; keys_[s] != kEmpty; s = (s + 1) & mask_)
+      if (keys_[s] == key) return values_[s];
+    keys_[s] = key;
+    values_[s] = value;
+    ++size_;
+    return value;
+  }
+  std::size_t size() const { return size_; }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
+  std::size_t slot(std::uint64_t k) const {
+    // Neighbouring cells and edges must not land in neighbouring slots: mix the bits.
+    k ^= k >> 31;
+    k *= 0x7fb5d329728ea185ULL;
+    k ^= k >> 27;
+    k *= 0x81dadef4bc2dd44dULL;
+    k ^= k >> 33;
+    return std::size_t(k) & mask_;
+  }
+  void grow() {
+    std::vector<std::uint64_t> keys = std::move(keys_);
+    std::vector<std::uint32_t> values = std::move(values_);
+    keys_.assign(2 * keys.size(), kEmpty);
+    values_.assign(2 * keys.size(), 0);
+    mask_ = keys_.size() - 1;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      if (keys[i] == kEmpty) continue;
+      std::size_t s = slot(keys[i]);
+      while (keys_[s] != kEmpty) s = (s + 1) & mask_;
+      keys_[s] = keys[i];
+      values_[s] = values[i];
+    }
+  }
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint32_t> values_;
+  std::size_t mask_ = 0, size_ = 0;
+};
+
 // Everything sharpen_features works on: the triangles (the mesher's, then fans and flips
 // appended), which are alive, and a grid hash of their boxes for the overlap checks.
 class Workspace {
  public:
   // Only triangles passed to watch() take part in overlap checks: the caller watches every
   // triangle within two cells of any edit.
-  Workspace(TriMesh& mesh, const SharpenOptions& o) : mesh_(mesh), o_(o) {
-    alive_.assign(mesh.triangles.size(), true);
+  Workspace(TriMesh& mesh, const SharpenOptions& o) : mesh_(mesh), o_(o) {}
+  // Called before the first watch(), when it is known that there will be edits.
+  void start(std::size_t expected_cells) {
+    alive_.assign(mesh_.triangles.size(), true);
+    grid_ = FlatMap(expected_cells);
   }
   void watch(std::uint32_t t) {
     register_triangle(t);
@@ -61,11 +134,13 @@ class Workspace {
   const std::vector<std::uint32_t>& watched() const { return watched_; }
 
   TriMesh& mesh() { return mesh_; }
+  const TriMesh& mesh() const { return mesh_; }
   const SharpenOptions& options() const { return o_; }
 
   CellKey cell_of(const Vec3& p) const {
     const Vec3 q = (p - o_.origin) / o_.h;
-    auto axis = [](double v) { return std::int64_t(std::clamp(std::floor(v), 0.0, 2097151.0)); };
+    // Truncating the clamped value is floor() on [0, 2^21), without a library call.
+    auto axis = [](double v) { return std::int64_t(std::clamp(v, 0.0, 2097151.0)); };
     return pack(axis(q.x()), axis(q.y()), axis(q.z()));
   }
   Box3 cell_box(CellKey key) const {
@@ -92,7 +167,10 @@ class Workspace {
     return true;
   }
 
-  void kill(std::uint32_t t) { alive_[t] = false; }
+  void kill(std::uint32_t t) {
+    alive_[t] = false;
+    killed_.push_back(t);
+  }
   std::uint32_t add(const Triangle& t) {
     const auto id = std::uint32_t(mesh_.triangles.size());
     mesh_.triangles.push_back(t);
@@ -102,26 +180,54 @@ class Workspace {
   }
   bool alive(std::uint32_t t) const { return alive_[t]; }
 
-  // Drops dead triangles and unused vertices.
+  // Drops dead triangles and the vertices only they used, in place. Every live triangle that
+  // shares a vertex with a dead one is watched (edits stay inside the watched neighbourhood,
+  // and added triangles are watched), so only those need looking at to find unused vertices.
   void compact() {
-    std::vector<Triangle> kept;
-    kept.reserve(mesh_.triangles.size());
-    for (std::size_t t = 0; t < mesh_.triangles.size(); ++t)
-      if (alive_[t]) kept.push_back(mesh_.triangles[t]);
-    mesh_.triangles = std::move(kept);
-    constexpr std::uint32_t kUnused = std::numeric_limits<std::uint32_t>::max();
-    std::vector<std::uint32_t> remap(mesh_.vertices.size(), kUnused);
-    for (const Triangle& t : mesh_.triangles)
-      for (std::uint32_t v : t) remap[v] = 0;
-    std::uint32_t next = 0;
-    for (std::size_t v = 0; v < remap.size(); ++v) {
-      if (remap[v] == kUnused) continue;
-      mesh_.vertices[next] = mesh_.vertices[v];
-      remap[v] = next++;
+    if (killed_.empty()) return;
+    std::vector<std::uint32_t> unused;
+    for (std::uint32_t t : killed_)
+      for (std::uint32_t v : mesh_.triangles[t]) unused.push_back(v);
+    std::sort(unused.begin(), unused.end());
+    unused.erase(std::unique(unused.begin(), unused.end()), unused.end());
+    std::vector<bool> used(unused.size(), false);
+    for (std::uint32_t t : watched_) {
+      if (!alive_[t]) continue;
+      for (std::uint32_t v : mesh_.triangles[t]) {
+        const auto it = std::lower_bound(unused.begin(), unused.end(), v);
+        if (it != unused.end() && *it == v) used[std::size_t(it - unused.begin())] = true;
+      }
     }
-    mesh_.vertices.resize(next);
-    for (Triangle& t : mesh_.triangles)
-      for (std::uint32_t& v : t) v = remap[v];
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < unused.size(); ++i)
+      if (!used[i]) unused[kept++] = unused[i];
+    unused.resize(kept);
+    // Vertices keep their order: v moves down by the number of unused ones before it.
+    std::vector<std::uint32_t> remap;
+    if (!unused.empty()) {
+      make_room(remap, mesh_.vertices.size());
+      remap.resize(mesh_.vertices.size());
+      std::size_t next = 0, u = 0;
+      for (std::size_t v = 0; v < mesh_.vertices.size(); ++v) {
+        if (u < unused.size() && unused[u] == v) {
+          ++u;
+          remap[v] = kNone;
+          continue;
+        }
+        mesh_.vertices[next] = mesh_.vertices[v];
+        remap[v] = std::uint32_t(next++);
+      }
+      mesh_.vertices.resize(next);
+    }
+    std::size_t out = 0;
+    for (std::size_t t = 0; t < mesh_.triangles.size(); ++t) {
+      if (!alive_[t]) continue;
+      Triangle tri = mesh_.triangles[t];
+      if (!remap.empty())
+        for (std::uint32_t& v : tri) v = remap[v];
+      mesh_.triangles[out++] = tri;
+    }
+    mesh_.triangles.resize(out);
   }
 
  private:
@@ -134,14 +240,23 @@ class Workspace {
       for (auto j = lo[1]; j <= hi[1]; ++j)
         for (auto i = lo[0]; i <= hi[0]; ++i) f(pack(i, j, k));
   }
+  // The grid: per cell a singly linked list of triangles in nodes_, its head in heads_.
   void register_triangle(std::uint32_t t) {
-    for_cells(points(mesh_.triangles[t]), [&](CellKey c) { grid_[c].push_back(t); });
+    for_cells(points(mesh_.triangles[t]), [&](CellKey c) {
+      const auto fresh = std::uint32_t(heads_.size());
+      const std::uint32_t h = grid_.find_or_insert(c, fresh);
+      if (h == fresh) heads_.push_back(kNone);
+      nodes_.push_back({t, heads_[h]});
+      heads_[h] = std::uint32_t(nodes_.size() - 1);
+    });
   }
   std::vector<std::uint32_t> nearby(const TrianglePoints& p) const {
     std::vector<std::uint32_t> out;
     for_cells(p, [&](CellKey c) {
-      if (auto it = grid_.find(c); it != grid_.end())
-        out.insert(out.end(), it->second.begin(), it->second.end());
+      const std::uint32_t h = grid_.find(c);
+      if (h == kNone) return;
+      for (std::uint32_t i = heads_[h]; i != kNone; i = nodes_[i].next)
+        out.push_back(nodes_[i].triangle);
     });
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -150,9 +265,14 @@ class Workspace {
 
   TriMesh& mesh_;
   const SharpenOptions& o_;
+  struct Node {
+    std::uint32_t triangle, next;
+  };
   std::vector<bool> alive_;
-  std::vector<std::uint32_t> watched_;
-  std::unordered_map<CellKey, std::vector<std::uint32_t>> grid_;
+  std::vector<std::uint32_t> watched_, killed_;
+  FlatMap grid_;
+  std::vector<std::uint32_t> heads_;
+  std::vector<Node> nodes_;
 };
 
 // The boundary of a set of triangles as one simple loop, when the set is a disk
@@ -262,6 +382,55 @@ bool bends(const std::vector<Vec3>& n, double cos_feature) {
   return false;
 }
 
+// Consecutive triangles in one cell: [begin, next run's begin).
+struct Run {
+  CellKey key;
+  std::uint32_t begin;
+};
+
+// The runs starting in triangles [lo, hi) (the last may reach past hi), and the keys of those
+// whose triangles bend. A run is a triangle's cell (its centroid's: each lies inside one); the
+// mesher emits a cell's triangles together, so runs are tested for bending without any map; a
+// cell split over several runs may be missed, which only leaves it unsharpened.
+void scan_runs(const Workspace& ws, std::size_t lo, std::size_t hi, double cos_feature,
+               std::vector<Run>& runs, std::vector<CellKey>& bending) {
+  const TriMesh& m = ws.mesh();
+  const std::size_t n = m.triangles.size();
+  auto key = [&](std::size_t t) {
+    const TrianglePoints p = ws.points(m.triangles[t]);
+    return ws.cell_of((p[0] + p[1] + p[2]) / 3);
+  };
+  // Slivers (which marching tetrahedra makes) have unreliable normals: only triangles of a
+  // reasonable area vote.
+  const double h = ws.options().h;
+  const double min_area2 = std::pow(0.02 * h * h, 2);
+  std::vector<Vec3> fn;
+  std::size_t t = lo;
+  if (t > 0 && t < hi) {  // skip the end of a run that started before lo
+    const CellKey before = key(t - 1);
+    while (t < hi && key(t) == before) ++t;
+  }
+  if (t >= hi) return;
+  CellKey k = key(t);
+  while (t < hi) {
+    const std::size_t begin = t;
+    CellKey next = k;
+    fn.clear();
+    for (; t < n; ++t) {
+      if (t > begin) {
+        next = key(t);
+        if (next != k) break;
+      }
+      const TrianglePoints p = ws.points(m.triangles[t]);
+      const Vec3 c = (p[1] - p[0]).cross(p[2] - p[0]);
+      if (c.squaredNorm() > 4 * min_area2) fn.push_back(c.normalized());
+    }
+    runs.push_back({k, std::uint32_t(begin)});
+    if (t - begin >= 2 && bends(fn, cos_feature)) bending.push_back(k);
+    k = next;
+  }
+}
+
 // A cell whose surface bends: its triangles, boundary loop, normals there, and QEF point.
 struct FeatureCell {
   CellKey key = 0;
@@ -276,104 +445,141 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::shared_ptr<const field::
                               const SharpenOptions& options) {
   SharpenStats stats;
   const double cos_feature = std::cos(options.feature_angle_deg * std::numbers::pi / 180);
+  const unsigned threads = std::max(1u, options.threads);
   Workspace ws(mesh, options);
-
-  // Each triangle's cell (its centroid's: each lies inside one). The mesher emits a cell's
-  // triangles together, so runs of one key are tested for bending without any map; a cell
-  // split over several runs may be missed, which only leaves it unsharpened.
   const std::size_t n = mesh.triangles.size();
-  std::vector<CellKey> key_of(n);
-  for (std::size_t t = 0; t < n; ++t) {
-    const TrianglePoints p = ws.points(mesh.triangles[t]);
-    key_of[t] = ws.cell_of((p[0] + p[1] + p[2]) / 3);
-  }
-  // Slivers (which marching tetrahedra makes) have unreliable normals: only triangles of a
-  // reasonable area vote.
-  const double min_area2 = std::pow(0.02 * options.h * options.h, 2);
-  std::unordered_set<CellKey> bending;
-  for (std::size_t i = 0; i < n;) {
-    std::size_t j = i + 1;
-    while (j < n && key_of[j] == key_of[i]) ++j;
-    if (j - i >= 2) {
-      std::vector<Vec3> fn;
-      for (std::size_t t = i; t < j; ++t) {
-        const TrianglePoints p = ws.points(mesh.triangles[t]);
-        const Vec3 c = (p[1] - p[0]).cross(p[2] - p[0]);
-        if (c.squaredNorm() > 4 * min_area2) fn.push_back(c.normalized());
-      }
-      if (bends(fn, cos_feature)) bending.insert(key_of[i]);
+  const std::size_t original_vertices = mesh.vertices.size();
+
+  // Runs and bending cells, each thread scanning a contiguous part of the triangles.
+  std::vector<Run> runs;
+  std::vector<CellKey> keys;  // of the bending cells, sorted
+  {
+    // Part 0 goes straight into `runs`; fresh arrays are on huge pages (first-touch faults of
+    // 4 KB pages would cost more than the scan on a virtual machine).
+    const unsigned parts = n < 65536 ? 1u : threads;
+    std::vector<std::vector<Run>> part_runs(parts);
+    std::vector<std::vector<CellKey>> part_bending(parts);
+    auto scan = [&](unsigned i) {
+      std::vector<Run>& out = i == 0 ? runs : part_runs[i];
+      make_room(out, n / parts / 3 + 16);
+      scan_runs(ws, n * i / parts, n * (i + 1) / parts, cos_feature, out, part_bending[i]);
+    };
+    std::vector<std::thread> pool;
+    for (unsigned i = 1; i < parts; ++i) pool.emplace_back(scan, i);
+    scan(0);
+    for (auto& t : pool) t.join();
+    std::size_t more = 1;
+    for (unsigned i = 1; i < parts; ++i) more += part_runs[i].size();
+    make_room(runs, more);
+    for (unsigned i = 0; i < parts; ++i) {
+      runs.insert(runs.end(), part_runs[i].begin(), part_runs[i].end());
+      keys.insert(keys.end(), part_bending[i].begin(), part_bending[i].end());
     }
-    i = j;
+    runs.push_back({0, std::uint32_t(n)});  // sentinel: the end of the last run
   }
-  if (bending.empty()) return stats;
-  std::unordered_map<CellKey, std::vector<std::uint32_t>> by_cell;
-  for (std::uint32_t t = 0; t < n; ++t)
-    if (bending.count(key_of[t])) by_cell[key_of[t]].push_back(t);
-  std::vector<CellKey> keys(bending.begin(), bending.end());
   std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  if (keys.empty()) return stats;
+  FlatMap bending(keys.size());
+  for (std::uint32_t i = 0; i < keys.size(); ++i) bending.find_or_insert(keys[i], i);
+  std::vector<std::vector<std::uint32_t>> bending_tris(keys.size());
+  for (std::size_t r = 0; r + 1 < runs.size(); ++r) {
+    const std::uint32_t c = bending.find(runs[r].key);
+    if (c == kNone) continue;
+    for (std::uint32_t t = runs[r].begin; t < runs[r + 1].begin; ++t) bending_tris[c].push_back(t);
+  }
 
   // Probe the bending cells in parallel: loop, normals at the loop, QEF point.
   std::vector<std::optional<FeatureCell>> probed(keys.size());
   std::unordered_map<std::uint32_t, Vec3> normal_at;  // filled after the threads join
   {
-    const unsigned threads = std::max(1u, options.threads);
     std::vector<std::thread> pool;
-    for (unsigned th = 0; th < threads; ++th) {
-      pool.emplace_back([&, th] {
-        FeatureProbe probe(tape, options);
-        for (std::size_t i = th; i < keys.size(); i += threads) {
-          FeatureCell c;
-          c.key = keys[i];
-          c.tris = by_cell.at(keys[i]);
-          c.loop = disk_boundary(mesh, c.tris);
-          if (c.loop.empty()) continue;
-          std::vector<Vec3> pts;
-          bool ok = true;
-          for (std::uint32_t v : c.loop) {
-            const auto n = probe.normal(mesh.vertices[v]);
-            if (!n)
-              ok = false;
-            else
-              c.normals.push_back(*n);
-            pts.push_back(mesh.vertices[v]);
-          }
-          if (!ok || !bends(c.normals, cos_feature)) continue;
-          c.point = FeatureProbe::qef(pts, c.normals);
-          probed[i] = std::move(c);
+    auto work = [&](unsigned th) {
+      FeatureProbe probe(tape, options);
+      for (std::size_t i = th; i < keys.size(); i += threads) {
+        FeatureCell c;
+        c.key = keys[i];
+        c.tris = bending_tris[i];
+        c.loop = disk_boundary(mesh, c.tris);
+        if (c.loop.empty()) continue;
+        std::vector<Vec3> pts;
+        bool ok = true;
+        for (std::uint32_t v : c.loop) {
+          const auto n = probe.normal(mesh.vertices[v]);
+          if (!n)
+            ok = false;
+          else
+            c.normals.push_back(*n);
+          pts.push_back(mesh.vertices[v]);
         }
-      });
-    }
+        if (!ok || !bends(c.normals, cos_feature)) continue;
+        c.point = FeatureProbe::qef(pts, c.normals);
+        probed[i] = std::move(c);
+      }
+    };
+    for (unsigned th = 1; th < threads; ++th) pool.emplace_back(work, th);
+    work(0);
     for (auto& t : pool) t.join();
   }
-  for (const auto& c : probed)
-    if (c)
-      for (std::size_t i = 0; i < c->loop.size(); ++i) normal_at[c->loop[i]] = c->normals[i];
-  // Every edit stays within the cells of feature cells and of their QEF points (merge targets);
-  // their one-cell neighbourhood holds every triangle an edit's checks must see.
-  std::unordered_set<CellKey> active;
+  std::size_t feature_cells = 0;
   for (const auto& c : probed) {
     if (!c) continue;
-    for (CellKey k : {c->key, ws.cell_of(c->point)}) {
+    ++feature_cells;
+    for (std::size_t i = 0; i < c->loop.size(); ++i) normal_at[c->loop[i]] = c->normals[i];
+  }
+  if (feature_cells == 0) return stats;
+  // Every edit stays within the cells of feature cells and of their QEF points (merge targets);
+  // their one-cell neighbourhood holds every triangle an edit's checks must see.
+  FlatMap active(16 * feature_cells);
+  // A bit per hashed cell key, so most runs (far from any feature) skip the map lookup.
+  constexpr int kFilterBits = 21;
+  std::vector<std::uint64_t> filter(std::size_t(1) << (kFilterBits - 6), 0);
+  auto filter_bit = [](CellKey k) {
+    return std::size_t((k * 0x9e3779b97f4a7c15ULL) >> (64 - kFilterBits));
+  };
+  FlatMap targets(feature_cells);  // merge targets that are not bending cells
+  std::vector<std::vector<std::uint32_t>> target_tris;
+  for (const auto& c : probed) {
+    if (!c) continue;
+    const CellKey point_cell = ws.cell_of(c->point);
+    if (bending.find(point_cell) == kNone &&
+        targets.find_or_insert(point_cell, std::uint32_t(target_tris.size())) == target_tris.size())
+      target_tris.emplace_back();
+    for (CellKey k : {c->key, point_cell}) {
       const auto q = unpack(k);
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             const std::int64_t i = q[0] + dx, j = q[1] + dy, kk = q[2] + dz;
-            if (i >= 0 && j >= 0 && kk >= 0) active.insert(pack(i, j, kk));
+            if (i < 0 || j < 0 || kk < 0) continue;
+            const CellKey key = pack(i, j, kk);
+            active.find_or_insert(key, 0);
+            filter[filter_bit(key) >> 6] |= std::uint64_t(1) << (filter_bit(key) & 63);
           }
     }
   }
-  for (std::uint32_t t = 0; t < n; ++t) {
-    if (!active.count(key_of[t])) continue;
-    ws.watch(t);
-    if (!bending.count(key_of[t])) by_cell[key_of[t]].push_back(t);  // merge targets
+  ws.start(2 * active.size());
+  for (std::size_t r = 0; r + 1 < runs.size(); ++r) {
+    const CellKey key = runs[r].key;
+    if (!(filter[filter_bit(key) >> 6] >> (filter_bit(key) & 63) & 1) || active.find(key) == kNone)
+      continue;
+    const std::uint32_t target = targets.find(key);
+    for (std::uint32_t t = runs[r].begin; t < runs[r + 1].begin; ++t) {
+      ws.watch(t);
+      if (target != kNone) target_tris[target].push_back(t);
+    }
   }
-
+  // A cell's triangles, or null when it has none.
+  auto tris_of = [&](CellKey k) -> const std::vector<std::uint32_t>* {
+    if (const std::uint32_t c = bending.find(k); c != kNone) return &bending_tris[c];
+    const std::uint32_t c = targets.find(k);
+    return c != kNone && !target_tris[c].empty() ? &target_tris[c] : nullptr;
+  };
   // Fans, serially (each is checked against what is already there). Cells whose point fell in
   // a neighbour go first, merged with that neighbour.
   FeatureProbe probe(tape, options);
+  const std::size_t watched_before_fans = ws.watched().size();
   std::unordered_set<CellKey> claimed;
-  std::vector<std::uint32_t> apexes;
   auto try_fan = [&](std::vector<std::uint32_t> tris, const std::vector<CellKey>& cells,
                      const Vec3* given_point) -> bool {
     const std::vector<std::uint32_t> loop = disk_boundary(mesh, tris);
@@ -415,7 +621,6 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::shared_ptr<const field::
     for (std::uint32_t t : tris) ws.kill(t);
     for (const Triangle& t : fresh) ws.add(t);
     for (CellKey c : cells) claimed.insert(c);
-    apexes.push_back(apex);
     return true;
   };
   for (const auto& c : probed) {
@@ -423,10 +628,10 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::shared_ptr<const field::
         ws.cell_box(c->key).expanded(-1e-3 * options.h).contains(c->point))
       continue;
     const CellKey other = ws.cell_of(c->point);
-    if (other == c->key || claimed.count(other) || !by_cell.count(other)) continue;
+    const std::vector<std::uint32_t>* more = tris_of(other);
+    if (other == c->key || claimed.count(other) || !more) continue;
     std::vector<std::uint32_t> tris = c->tris;
-    const auto& more = by_cell.at(other);
-    tris.insert(tris.end(), more.begin(), more.end());
+    tris.insert(tris.end(), more->begin(), more->end());
     if (try_fan(tris, {c->key, other}, nullptr)) ++stats.fans;
   }
   for (const auto& c : probed) {
@@ -435,32 +640,49 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::shared_ptr<const field::
   }
 
   // Flips: an edge between two fans whose ends lie on different sides of the crease.
-  std::unordered_set<std::uint32_t> is_apex(apexes.begin(), apexes.end());
-  // Directed edges of the watched triangles: every triangle a flip can touch is one of them.
-  std::unordered_map<std::uint64_t, std::uint32_t> directed;
-  directed.reserve(ws.watched().size() * 3);
-  for (std::uint32_t t : ws.watched()) {
+  // The vertices added are exactly the fans' apexes (a fan that does not fit removes its own).
+  auto is_apex = [&](std::uint32_t v) { return v >= original_vertices; };
+  // Directed edges of the triangles with an apex: both triangles of a flip have one (those are
+  // the fans' and the flips' own, all watched). The map gives a slot in `owner`, the edge's
+  // triangle (kNone once the edge is gone).
+  const std::size_t first_added = watched_before_fans;
+  const std::size_t added = ws.watched().size() - first_added;
+  FlatMap edge_slot(3 * added);
+  std::vector<std::uint32_t> owner;
+  owner.reserve(3 * added + 64);
+  auto set_edge = [&](std::uint32_t a, std::uint32_t b, std::uint32_t t) {
+    const auto fresh = std::uint32_t(owner.size());
+    const std::uint32_t s = edge_slot.find_or_insert(edge_key(a, b), fresh);
+    if (s == fresh) owner.push_back(t);
+    owner[s] = t;
+  };
+  auto edge_owner = [&](std::uint32_t a, std::uint32_t b) {
+    const std::uint32_t s = edge_slot.find(edge_key(a, b));
+    return s == kNone ? kNone : owner[s];
+  };
+  for (std::size_t i = first_added; i < ws.watched().size(); ++i) {
+    const std::uint32_t t = ws.watched()[i];
     if (!ws.alive(t)) continue;
-    for (int e = 0; e < 3; ++e)
-      directed[edge_key(mesh.triangles[t][e], mesh.triangles[t][(e + 1) % 3])] = t;
+    for (int e = 0; e < 3; ++e) set_edge(mesh.triangles[t][e], mesh.triangles[t][(e + 1) % 3], t);
   }
-  const std::vector<std::uint32_t> candidates = ws.watched();  // flips append to watched()
+  // The first triangle of a flip is a fan's (apex first); flips append to watched().
+  const std::vector<std::uint32_t> candidates(ws.watched().begin() + std::ptrdiff_t(first_added),
+                                              ws.watched().end());
   for (std::uint32_t t1 : candidates) {
-    if (!ws.alive(t1) || !is_apex.count(mesh.triangles[t1][0])) continue;
+    if (!ws.alive(t1) || !is_apex(mesh.triangles[t1][0])) continue;
     const Triangle a = mesh.triangles[t1];
     const std::uint32_t c1 = a[0], u = a[1], v = a[2];
-    auto back = directed.find(edge_key(v, u));
-    if (back == directed.end()) continue;
-    const std::uint32_t t2 = back->second;
+    const std::uint32_t t2 = edge_owner(v, u);
+    if (t2 == kNone) continue;
     const Triangle b = mesh.triangles[t2];
     std::uint32_t c2 = c1;
     for (std::uint32_t w : b)
       if (w != u && w != v) c2 = w;
-    if (c2 == c1 || !is_apex.count(c2)) continue;
+    if (c2 == c1 || !is_apex(c2)) continue;
     const auto nu = normal_at.find(u), nv = normal_at.find(v);
     if (nu == normal_at.end() || nv == normal_at.end() || nu->second.dot(nv->second) >= cos_feature)
       continue;
-    if (directed.count(edge_key(c1, c2)) || directed.count(edge_key(c2, c1))) continue;
+    if (edge_owner(c1, c2) != kNone || edge_owner(c2, c1) != kNone) continue;
     const Triangle a2{c1, u, c2}, b2{c2, v, c1};
     const TrianglePoints pa = ws.points(a), pb = ws.points(b), qa = ws.points(a2),
                          qb = ws.points(b2);
@@ -472,12 +694,12 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::shared_ptr<const field::
     if (!ws.fits({a2, b2}, {t1, t2})) continue;
     ws.kill(t1);
     ws.kill(t2);
-    directed.erase(edge_key(u, v));
-    directed.erase(edge_key(v, u));
+    set_edge(u, v, kNone);
+    set_edge(v, u, kNone);
     const std::uint32_t n1 = ws.add(a2), n2 = ws.add(b2);
     for (int e = 0; e < 3; ++e) {
-      directed[edge_key(a2[e], a2[(e + 1) % 3])] = n1;
-      directed[edge_key(b2[e], b2[(e + 1) % 3])] = n2;
+      set_edge(a2[e], a2[(e + 1) % 3], n1);
+      set_edge(b2[e], b2[(e + 1) % 3], n2);
     }
     ++stats.flips;
   }
