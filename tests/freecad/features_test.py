@@ -32,6 +32,11 @@ def progress(line):
         f.write("%.1f %s\n" % (time.time(), line))
 
 
+# Parts whose exact BRep costs over 10 s today (herringbone gear: 16 s, its mesh 6 s). The hex
+# bolt and nut are exact (4 s and 2 s), so the exact thread is checked in FreeCAD too.
+SLOW_EXACT = {"herringbone_gear"}
+
+
 def rel_close(a, b, tol):
     return abs(a - b) <= tol * max(abs(a), abs(b), 1e-12)
 
@@ -42,51 +47,42 @@ def coarse_resolution(shape):
     return max(h - l for l, h in zip(lo, hi)) / 40.0
 
 
-def mesh_reference(bodies, resolution):
-    """Volume and box of the bodies from libfrep's mesher (independent of the BRep path)."""
-    import frep
-
-    volume = 0.0
-    lo = [float("inf")] * 3
-    hi = [-float("inf")] * 3
-    for b in bodies:
-        # A thin body (a chain's plate) needs a cell of its own size.
-        lo_b, hi_b = b.shape.bounds()
-        thinnest = min(h - l for l, h in zip(lo_b, hi_b))
-        v, t = frep.mesh(b.shape, resolution=min(resolution, thinnest / 12.0))
-        volume += frep.mass_properties((v, t)).volume
-        lo = [min(a, float(x)) for a, x in zip(lo, v.min(axis=0))]
-        hi = [max(a, float(x)) for a, x in zip(hi, v.max(axis=0))]
-    return volume, lo, hi
-
-
 def check_against_reference(obj, bodies, resolution, name):
+    """The feature's shape against libfrep's own BRep lowering of the same bodies (the C++
+    solid count, volume and box), called here directly rather than through the feature."""
     import frep
 
     shape = obj.Shape
     check(shape.isValid(), "%s: Shape.isValid()" % name)
     check(not shape.isNull() and shape.Volume > 0, "%s: shape has a volume" % name)
-    expected_solids = sum(b["solids"] for b in frep.to_brep(
-        bodies, mode=obj.ShapeMode.lower(), resolution=resolution,
-        face_budget=int(obj.FaceBudget))) if hasattr(frep, "to_brep") else len(bodies)
+    ref = frep.to_brep(bodies, mode=obj.ShapeMode.lower(), resolution=resolution,
+                       face_budget=int(obj.FaceBudget))
+    expected_solids = sum(b["solids"] for b in ref)
     check(len(shape.Solids) == expected_solids,
           "%s: %d solids, expected %d" % (name, len(shape.Solids), expected_solids))
     check(len(shape.Solids) >= len(bodies), "%s: at least one solid per body" % name)
-    vol, lo, hi = mesh_reference(bodies, resolution)
-    # The mesh and the BRep approximate the same solid: within a few cells' worth of volume.
-    check(rel_close(shape.Volume, vol, 0.04),
-          "%s: volume %.2f vs frep mesh %.2f mm^3" % (name, shape.Volume, vol))
-    bb = shape.BoundBox
+    vol = sum(b["volume"] for b in ref)
+    # 0.5 %: OCCT's volume of the quadrics sample's solids differs from libfrep's by 0.3 %.
+    check(rel_close(shape.Volume, vol, 5e-3),
+          "%s: volume %.2f vs libfrep %.2f mm^3" % (name, shape.Volume, vol))
+    lo = [min(b["bbox"][0][i] for b in ref) for i in range(3)]
+    hi = [max(b["bbox"][1][i] for b in ref) for i in range(3)]
+    # The tight box: BoundBox bounds curved faces by their control points (loose on quadrics
+    # and sweeps).
+    bb = shape.optimalBoundingBox() if hasattr(shape, "optimalBoundingBox") else shape.BoundBox
     got_lo = (bb.XMin, bb.YMin, bb.ZMin)
     got_hi = (bb.XMax, bb.YMax, bb.ZMax)
     tol = 2.5 * resolution + 1e-3
     ok = all(abs(a - b) <= tol for a, b in zip(got_lo + got_hi, tuple(lo) + tuple(hi)))
-    check(ok, "%s: bbox %s-%s vs frep mesh %s-%s (tol %.3g)" % (
+    check(ok, "%s: bbox %s-%s vs libfrep %s-%s (tol %.3g)" % (
         name, [round(x, 3) for x in got_lo], [round(x, 3) for x in got_hi],
         [round(x, 3) for x in lo], [round(x, 3) for x in hi], tol))
-    check(abs(obj.Volume - shape.Volume) <= 1e-6 * shape.Volume + 1e-9,
+    # The output is the sum over solids; a compound's Volume is integrated apart (0.3 % off
+    # on the quadrics sample).
+    check(rel_close(obj.Volume, sum(s.Volume for s in shape.Solids), 1e-6)
+          and rel_close(obj.Volume, shape.Volume, 5e-3),
           "%s: Volume output property" % name)
-    log("%s (%s): %d solids, %d faces, volume %.1f (mesh %.1f) mm^3, mass %.4g kg"
+    log("%s (%s): %d solids, %d faces, volume %.1f (libfrep %.1f) mm^3, mass %.4g kg"
         % (name, obj.ShapeMode, len(shape.Solids), len(shape.Faces), shape.Volume, vol, obj.Mass))
 
 
@@ -115,13 +111,14 @@ def run():
         res = coarse_resolution(whole)
         obj.Resolution = res
         obj.FaceBudget = 20000
-        # Exact where analytic, except kinds whose exact BRep libfrep measures slowly today
-        # (adaptive volume integration of spheres, quadrics and helical sweeps: 30-200 s).
-        slow = any(k in whole.debug_string() for k in ("sphere", "quadric", "helical_sweep"))
-        exact = hasattr(frep, "first_non_exact") and frep.first_non_exact(whole) is None
-        obj.ShapeMode = "Auto" if exact and not slow else "Mesh"
+        # The default mode (Auto: exact where analytic); a part whose exact BRep takes longer
+        # than its mesh on this CI budget is built as a mesh.
+        obj.ShapeMode = "Mesh" if name in SLOW_EXACT else "Auto"
         resolutions[name] = res
         objects[name] = obj
+        # One recompute per feature: a single recompute of all of them at once stalled here.
+        doc.recompute()
+        progress("built %s in %.1f s" % (name, time.time() - t0))
         # Every parameter is a property, CamelCase and unit-typed.
         for p in spec["params"]:
             prop = feature.property_name(spec, p["name"])

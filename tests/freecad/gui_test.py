@@ -92,7 +92,7 @@ def screenshot(doc, obj, name):
 def run():
     import FreeCAD as App
     import FreeCADGui as Gui
-    from PySide import QtCore, QtGui
+    from PySide import QtGui
 
     import frep
 
@@ -101,8 +101,8 @@ def run():
     prefs = App.ParamGet("User parameter:BaseApp/Preferences/Mod/frep")
     prefs.SetInt("AutoResolutionDivisions", 45)
     prefs.SetInt("FaceBudget", 20000)
-    # Exact BReps of spheres and sweeps are slow in libfrep today; the GUI test checks commands.
-    prefs.SetString("DefaultShapeMode", "Mesh")
+    # The default shape mode: exact where analytic (fast now), a mesh elsewhere.
+    prefs.SetString("DefaultShapeMode", "Auto")
     Gui.activateWorkbench("FrepWorkbench")
     process_events()
     check(type(Gui.activeWorkbench()).__name__ == "FrepWorkbench",
@@ -123,6 +123,9 @@ def run():
     for name in groups["parts"] + groups["samples"]:
         n = len(doc.Objects)
         progress("run " + name)
+        # As in features_test.py: parts whose exact BRep is slow today are built as meshes.
+        slow = name[len("Frep_Part_"):] in ("herringbone_gear", "hex_bolt", "hex_nut")
+        prefs.SetString("DefaultShapeMode", "Mesh" if slow else "Auto")
         Gui.runCommand(name, 0)
         process_events(0.05)
         new = doc.Objects[n:]
@@ -143,7 +146,7 @@ def run():
         check("error" in panel.status.text() and "<formula>:" in panel.status.text(),
               "parse error shown inline: %r" % panel.status.text())
         check(message != "", "check() returns the error")
-        panel.set_text("export round_union(box(10, 10, 2), cylinder(2, 8), radius = 1)")
+        panel.set_text("round_union(box(10, 10, 2), cylinder(2, 8), radius = 1)")
         check(panel.status.text().startswith("OK"), "a good text shows OK")
         formula = panel.obj
         check(panel.accept(), "OK applies the text")
@@ -152,6 +155,7 @@ def run():
               "formula shape (%.1f mm^3)" % formula.Shape.Volume)
     # Booleans and blends of two selected frep features.
     frep_objects = [o for o in doc.Objects if feature.is_frep_feature(o)]
+    prefs.SetString("DefaultShapeMode", "Auto")
     # Exact where analytic and coarse elsewhere: the blends' mesh-based solids stay quick.
     prefs.SetString("DefaultShapeMode", "Auto")
     prefs.SetInt("AutoResolutionDivisions", 20)
@@ -170,28 +174,23 @@ def run():
         check(len(new) == 1 and not new[0].Shape.isNull() and new[0].Shape.isValid()
               and not new[0].Error,
               "%s makes a valid feature (%s)" % (op, new[0].Error if new else "none"))
-    # Export through the dialog (filled in by a timer, as a user would).
+    # Export: the ExportPath preference stands in for the modal file dialog.
     Gui.Selection.clearSelection()
     Gui.Selection.addSelection(a)
     out = os.path.join(TMP, "gui_export.stl")
-
-    tries = [0]
-
-    def fill_dialog():
-        dialogs = [w for w in QtGui.QApplication.topLevelWidgets()
-                   if isinstance(w, QtGui.QFileDialog) and w.isVisible()]
-        if dialogs:
-            dialogs[0].selectFile(out)
-            dialogs[0].accept()
-        elif tries[0] < 100:  # give up after 20 s rather than hang the test
-            tries[0] += 1
-            QtCore.QTimer.singleShot(200, fill_dialog)
-
-    QtCore.QTimer.singleShot(300, fill_dialog)
+    prefs.SetString("ExportPath", out)
     progress("run Frep_Export")
     Gui.runCommand("Frep_Export", 0)
     process_events(0.2)
+    prefs.SetString("ExportPath", "")
     check(os.path.exists(out) and os.path.getsize(out) > 1000, "Frep_Export wrote %s" % out)
+    if os.path.exists(out):
+        import Mesh
+
+        m = Mesh.Mesh(out)
+        check(m.CountFacets > 0 and m.isSolid() and abs(m.Volume - 1600) < 0.02 * 1600,
+              "exported STL is a closed box of 1600 mm^3 (%d facets, %.1f mm^3)"
+              % (m.CountFacets, m.Volume))
     del frep_objects
 
     # Screenshots of a bearing and a gear.
@@ -199,7 +198,6 @@ def run():
     shots = [n for n in ("ball_bearing", "spur_gear") if n in names]
     if len(shots) < 2:
         shots += [n for n in names if n not in shots][: 2 - len(shots)]
-    prefs.SetString("DefaultShapeMode", "Mesh")
     prefs.SetInt("AutoResolutionDivisions", 45)
     for part in shots:
         progress("screenshot " + part)

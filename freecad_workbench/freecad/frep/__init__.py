@@ -35,11 +35,12 @@ def make(doc, part_name, **params):
     return feature.make_part(doc, part_name, **params)
 
 
-def make_formula(doc, text, name="Formula"):
-    """A new formula feature whose shape is the .frep text ``text`` (see feature.FormulaFeature)."""
+def make_formula(doc, text=None, name="Formula"):
+    """A new formula feature whose shape is the .frep text ``text`` (None: a sample text; see
+    feature.FormulaFeature)."""
     from . import feature
 
-    return feature.make_formula(doc, text, name)
+    return feature.make_formula(doc, feature.DEFAULT_FORMULA if text is None else text, name)
 
 
 def make_boolean(doc, operation, base, tool, radius=1.0, name=None):

@@ -129,13 +129,31 @@ class ExportCommand:
         return App.ActiveDocument is not None
 
     def Activated(self):
-        from PySide import QtGui
-
         objects = _frep_selection() or [
             o for o in App.ActiveDocument.Objects if feature.is_frep_feature(o)]
         if not objects:
             App.Console.PrintWarning("frep export: the document has no frep feature\n")
             return
+        # Macros and tests set the ExportPath preference to skip the (modal) file dialog.
+        path = feature.preferences().GetString("ExportPath", "")
+        if not path:
+            path = self.ask_path()
+        if path:
+            self.export_to(objects, path)
+
+    @staticmethod
+    def export_to(objects, path):
+        """Writes ``objects`` to ``path`` (format from the extension), replayed as a macro."""
+        names = ", ".join("App.ActiveDocument.%s" % o.Name for o in objects)
+        Gui.doCommand("import freecad.frep")
+        Gui.doCommand("freecad.frep.export([%s], %r)" % (names, path))
+        App.Console.PrintMessage("frep: wrote %s\n" % path)
+
+    @staticmethod
+    def ask_path():
+        """The file chosen in a save dialog, with the filter's extension; '' on cancel."""
+        from PySide import QtGui
+
         formats = set(frep.export_formats())
         filters = [f for f in EXPORT_FILTERS
                    if any(ext[1:] in formats for ext in f[1].split())]
@@ -144,14 +162,11 @@ class ExportCommand:
         dialog.setAcceptMode(QtGui.QFileDialog.AcceptSave)
         dialog.setNameFilters(["%s (%s)" % f for f in filters])
         if not dialog.exec_():
-            return
+            return ""
         path = dialog.selectedFiles()[0]
         if "." not in path.rsplit("/", 1)[-1]:
             path += dialog.selectedNameFilter().split("*")[1].split()[0].rstrip(")")
-        names = ", ".join("App.ActiveDocument.%s" % o.Name for o in objects)
-        Gui.doCommand("import freecad.frep")
-        Gui.doCommand("freecad.frep.export([%s], %r)" % (names, path))
-        App.Console.PrintMessage("frep: wrote %s\n" % path)
+        return path
 
 
 def register():

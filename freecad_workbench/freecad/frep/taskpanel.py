@@ -48,7 +48,7 @@ class FormulaPanel:
     def set_text(self, text):
         """Replaces the text and checks it at once (as typing does after a pause)."""
         self.editor.setPlainText(text)
-        self.check()
+        return self.check()
 
     def check(self):
         """Parses the text; returns the error message, or '' when it parses."""

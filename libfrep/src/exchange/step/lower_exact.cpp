@@ -106,7 +106,14 @@ TopoDS_Shape boolean(Bop op, const TopoDS_Shape& object, const std::vector<TopoD
   const TopoDS_Shape plain = alg->Shape();
   // Faces and edges split only by the operation (two boxes' coplanar sides) are merged back, so
   // the file has the faces a designer would draw. OCCT 7.6's merge breaks some curved results
-  // (two spheres' lens; a torus groove in a ring), so it is kept only when it checks out.
+  // (two spheres' lens; a torus groove in a ring), so it is kept only when it checks out; and
+  // it is skipped on swept (free-form) faces, where it can run for minutes (a bolt's thread).
+  for (TopExp_Explorer f(plain, TopAbs_FACE); f.More(); f.Next()) {
+    const GeomAbs_SurfaceType type = BRepAdaptor_Surface(TopoDS::Face(f.Current())).GetType();
+    if (type != GeomAbs_Plane && type != GeomAbs_Cylinder && type != GeomAbs_Cone &&
+        type != GeomAbs_Sphere && type != GeomAbs_Torus)
+      return plain;
+  }
   try {
     alg->SimplifyResult();
     const TopoDS_Shape merged = alg->Shape();
