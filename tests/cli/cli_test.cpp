@@ -22,6 +22,7 @@
 #include "frep/mesh/mesh_io.hpp"
 #include "frep/parts/samples.hpp"
 #include "util/meshes.hpp"
+#include "util/run_program.hpp"
 
 extern char** environ;
 
@@ -30,17 +31,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::Outcome;
+using test::slurp;
 
 // A fresh folder per test, removed afterwards.
 class Cli : public ::testing::Test {
@@ -60,33 +52,7 @@ class Cli : public ::testing::Test {
 
   // Runs frep with `args`, stdout and stderr captured through files (no shell, no quoting).
   Outcome frep(const std::vector<std::string>& args) const {
-    const std::string out = (dir_ / ".stdout").string(), err = (dir_ / ".stderr").string();
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    std::vector<std::string> argv_text{FREP_EXECUTABLE};
-    argv_text.insert(argv_text.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : argv_text) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    Outcome r;
-    const int spawned = posix_spawn(&pid, FREP_EXECUTABLE, &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    EXPECT_EQ(spawned, 0) << "cannot run " << FREP_EXECUTABLE;
-    if (spawned != 0) return r;
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
+    return test::run_program(FREP_EXECUTABLE, args, dir_);
   }
 
   fs::path dir_;

@@ -17,6 +17,7 @@
 #include "frep/exchange/png.hpp"
 #include "frep/mesh/mesh_io.hpp"
 #include "util/meshes.hpp"
+#include "util/run_program.hpp"
 
 extern char** environ;
 
@@ -25,17 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using frep::test::Outcome;
+using frep::test::slurp;
 
 class frep_render : public ::testing::Test {
  protected:
@@ -51,33 +43,7 @@ class frep_render : public ::testing::Test {
 
   // Runs frep with `args`; stdout and stderr go to files outside the test folder.
   Outcome frep(const std::vector<std::string>& args) const {
-    const std::string out = dir_.string() + ".stdout", err = dir_.string() + ".stderr";
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    std::vector<std::string> argv_text{FREP_EXECUTABLE};
-    argv_text.insert(argv_text.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : argv_text) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    Outcome r;
-    const int spawned = posix_spawn(&pid, FREP_EXECUTABLE, &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    EXPECT_EQ(spawned, 0) << "cannot run " << FREP_EXECUTABLE;
-    if (spawned != 0) return r;
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
+    return frep::test::run_program(FREP_EXECUTABLE, args, dir_);
   }
 
   bool folder_empty() const { return fs::is_empty(dir_); }
