@@ -21,23 +21,15 @@
 #include "frep/mesh/mesh_io.hpp"
 #include "frep/parts/ball_bearing.hpp"
 #include "frep/parts/part.hpp"
+#include "util/run_program.hpp"
 
 namespace frep {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using frep::test::Outcome;
+using frep::test::slurp;
 
 class PartsCli : public ::testing::Test {
  protected:
@@ -52,30 +44,8 @@ class PartsCli : public ::testing::Test {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   // Runs frep with `args` (no shell), stdout and stderr captured through files.
-  Outcome frep(std::vector<std::string> args) const {
-    const std::string out = path(".out"), err = path(".err");
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    args.insert(args.begin(), FREP_EXECUTABLE);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    Outcome r;
-    const int rc = posix_spawn(&pid, FREP_EXECUTABLE, &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    EXPECT_EQ(rc, 0);
-    if (rc != 0) return r;
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+  Outcome frep(const std::vector<std::string>& args) const {
+    return frep::test::run_program(FREP_EXECUTABLE, args, dir_);
   }
 
   fs::path dir_;
