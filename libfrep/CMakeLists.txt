@@ -48,7 +48,6 @@ add_library(frep_mesh STATIC
   src/mesh/tri_mesh.cpp
   src/mesh/mesher.cpp
   src/mesh/sharpen.cpp
-  src/mesh/triangle_overlap.cpp
   src/mesh/mesh_io.cpp
   src/mesh/io/io_common.cpp
   src/mesh/io/stl.cpp

@@ -189,5 +189,27 @@ TEST(GradientEvaluator, FormulaDerivatives) {
   }
 }
 
+// eval(tape, p) with a tape specialised to a box gives the full tape's value and gradient in
+// that box (the sharpening pass probes normals so), while being shorter.
+TEST(GradientEvaluator, SpecialisedTapeAgreesInItsBox) {
+  const Shape s = unite(subtract(box(10, 10, 10), translate(sphere(3), 5, 5, 5)),
+                        translate(cylinder(2, 8), 20, 0, 0));
+  const auto tape = field::compile(s);
+  field::GradientEvaluator grad(tape);
+  field::IntervalEvaluator ie;
+  field::Tape local;
+  const Box3 cell{Vec3(4.4, 4.4, 1.9), Vec3(4.6, 4.6, 2.1)};  // near the sphere's bottom
+  ie.eval(*tape, cell);
+  ASSERT_TRUE(ie.specialize(local));
+  EXPECT_LT(local.size(), tape->size());
+  Random rng;
+  for (int i = 0; i < 50; ++i) {
+    const Vec3 p = rng.point(cell);
+    const field::ValueGradient full = grad.eval(p), special = grad.eval(local, p);
+    EXPECT_NEAR(special.value, full.value, 1e-12) << str(p);
+    EXPECT_LT((special.gradient - full.gradient).norm(), 1e-12) << str(p);
+  }
+}
+
 }  // namespace
 }  // namespace frep

@@ -5,8 +5,10 @@
 
 #include <string>
 
+#include "frep/error.hpp"
 #include "frep/field/bounds.hpp"
 #include "frep/mesh/mesher.hpp"
+#include "frep/parts/part.hpp"
 #include "frep/parts/samples.hpp"
 #include "util/mesh_checks.hpp"
 
@@ -36,6 +38,45 @@ std::vector<std::string> sample_names() {
 
 INSTANTIATE_TEST_SUITE_P(AllSamples, SampleAtResolution,
                          ::testing::Combine(::testing::ValuesIn(sample_names()),
+                                            ::testing::Values(25, 60, 100)),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_" +
+                                  std::to_string(std::get<1>(info.param));
+                         });
+
+// Every catalogue part with its default parameters, every body meshed on its own (as `frep
+// export` does), at three resolutions: 100 divisions is the command line's default, where every
+// body must mesh. At coarser cells a body thinner than a cell everywhere (the roller chain's
+// plates, 1.6 mm thick in a 130 mm run) has no grid point inside: that must be the clear error
+// saying so, never a broken mesh.
+class PartAtResolution : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
+
+TEST_P(PartAtResolution, EveryBodyMeshesIntoAValidSolid) {
+  const auto& [name, divisions] = GetParam();
+  const parts::Part* part = parts::find_part(name);
+  ASSERT_NE(part, nullptr);
+  for (const parts::Body& body : parts::build(*part)) {
+    mesh::MeshOptions o;
+    o.resolution = field::bounds(body.shape).size().maxCoeff() / divisions;
+    try {
+      EXPECT_TRUE(test::is_valid_solid(mesh::mesh_shape(body.shape, o)))
+          << name << " body " << body.name << " at resolution " << o.resolution;
+    } catch (const Error& e) {
+      EXPECT_LT(divisions, 100) << name << " body " << body.name << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("thinner than the cells"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+std::vector<std::string> part_names() {
+  std::vector<std::string> out;
+  for (const auto& p : parts::catalogue()) out.emplace_back(p.name);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, PartAtResolution,
+                         ::testing::Combine(::testing::ValuesIn(part_names()),
                                             ::testing::Values(25, 60, 100)),
                          [](const auto& info) {
                            return std::get<0>(info.param) + "_" +

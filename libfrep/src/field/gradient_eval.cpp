@@ -12,7 +12,12 @@ GradientEvaluator::GradientEvaluator(std::shared_ptr<const Tape> tape)
     : tape_(std::move(tape)), regs_(tape_->size()) {}
 
 ValueGradient GradientEvaluator::eval(const Vec3& p) {
-  const auto& code = tape_->code;
+  return eval(*tape_, p);
+}
+
+ValueGradient GradientEvaluator::eval(const Tape& tape, const Vec3& p) {
+  const auto& code = tape.code;
+  if (regs_.size() < code.size()) regs_.resize(code.size());
   Dual* r = regs_.data();
   for (std::size_t i = 0; i < code.size(); ++i) {
     const Instruction& in = code[i];
@@ -126,7 +131,7 @@ ValueGradient GradientEvaluator::eval(const Vec3& p) {
         break;
       }
       case Op::External: {
-        const ExternalField& f = *tape_->externals[std::size_t(in.imm)];
+        const ExternalField& f = *tape.externals[std::size_t(in.imm)];
         const Dual cc = r[in.c];
         const Vec3 q(a.v, b.v, cc.v);
         const Vec3 g = f.gradient(q);  // chain rule through the coordinate registers
@@ -137,7 +142,7 @@ ValueGradient GradientEvaluator::eval(const Vec3& p) {
       }
     }
   }
-  const Dual& out = r[tape_->output];
+  const Dual& out = r[tape.output];
   return {out.v, Vec3(out.dx, out.dy, out.dz)};
 }
 

@@ -16,7 +16,7 @@
 #include "frep/model/transforms.hpp"
 #include "openmesh_bridge.hpp"
 #include "triangle_grid.hpp"
-#include "triangle_overlap.hpp"
+#include "triangle_intersection.hpp"
 
 namespace frep::mesh {
 
@@ -288,8 +288,9 @@ class Smoother {
     box.hi = box.hi.cwiseMax(now[2]);
     bool ok = true;
     grid_->for_each_near(box, [&](std::uint32_t g) {
-      if (ok && g != f && detail::triangles_overlap(now, points_of(p_, g)) &&
-          !detail::triangles_overlap(was, points_of(prev, g)))
+      const Triangle &tf = mesh_.triangles[f], &tg = mesh_.triangles[g];
+      if (ok && g != f && detail::triangles_intersect(tf, now, tg, points_of(p_, g)) &&
+          !detail::triangles_intersect(tf, was, tg, points_of(prev, g)))
         ok = false;
     });
     return ok;

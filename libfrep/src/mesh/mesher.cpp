@@ -113,6 +113,7 @@ struct Output {
   std::vector<Triangle> triangles;
   std::vector<std::uint32_t> shared;  // per item: item-local ids of vertices on its faces
   std::vector<std::uint64_t> shared_keys;
+  std::vector<detail::CellRun> runs;  // per item, when sharpening: first triangles item-local
 };
 
 // A thread's result for one work item, held in its worker's Output: vertices keyed by their
@@ -123,6 +124,7 @@ struct Piece {
   std::size_t vertex_begin = 0, vertex_count = 0;
   std::size_t triangle_begin = 0, triangle_count = 0;
   std::size_t shared_begin = 0, shared_count = 0;
+  std::size_t run_begin = 0, run_count = 0;
 };
 
 struct Context {
@@ -133,6 +135,8 @@ struct Context {
   double margin = 0;       // an interval must clear 0 by this much to prove a box
   Box3 clip;               // the region asked for: a solid it cuts is capped on its faces
   bool specialize = true;  // octree boxes evaluate tapes specialised to them
+  bool cell_runs = false;  // record each cell's triangles for the sharpening pass
+  double cos_feature = 1;  // its bending threshold
 
   void poll() const {
     if (cancel && cancel->load(std::memory_order_relaxed)) {
@@ -225,6 +229,7 @@ class Worker {
   void reserve(std::size_t triangles) {
     make_room(out_.triangles, triangles);
     make_room(out_.positions, triangles / 2);
+    if (ctx_.cell_runs) make_room(out_.runs, triangles / 3);
   }
 
   Piece run(const OctBox& item) {
@@ -233,8 +238,9 @@ class Worker {
     Piece piece;
     piece.worker = id_;
     piece.vertex_begin = item_vertex_begin_ = out_.positions.size();
-    piece.triangle_begin = out_.triangles.size();
+    piece.triangle_begin = item_triangle_begin_ = out_.triangles.size();
     piece.shared_begin = out_.shared.size();
+    piece.run_begin = out_.runs.size();
     const field::Tape* tape = ctx_.tape.get();
     if (ctx_.specialize && !item.inside) {
       ie_.eval(*tape, ctx_.box_of(item));
@@ -244,6 +250,7 @@ class Worker {
     piece.vertex_count = out_.positions.size() - piece.vertex_begin;
     piece.triangle_count = out_.triangles.size() - piece.triangle_begin;
     piece.shared_count = out_.shared.size() - piece.shared_begin;
+    piece.run_count = out_.runs.size() - piece.run_begin;
     return piece;
   }
 
@@ -351,6 +358,7 @@ class Worker {
       offset[c] = (c & 1) + std::size_t(m0) * (((c >> 1) & 1) + std::size_t(m1) * ((c >> 2) & 1));
     }
     const TetTable& table = tet_table();
+    const std::size_t first_run = out_.runs.size();
     for (int k = 0; k + 1 < m2; ++k) {
       for (int j = 0; j + 1 < m1; ++j) {
         for (int i = 0; i + 1 < m0; ++i) {
@@ -359,6 +367,7 @@ class Worker {
           for (int c = 0; c < 8; ++c) mask |= unsigned(inside_[base + offset[c]]) << c;
           if (mask == 0 || mask == 255) continue;
           const std::array<int, 3> cell = {i, j, k};
+          const std::size_t cell_first = out_.triangles.size();
           for (int t = 0; t < 6; ++t) {
             unsigned config = 0;
             for (int v = 0; v < 4; ++v) config |= ((mask >> kTetra[t][v]) & 1u) << v;
@@ -371,14 +380,35 @@ class Worker {
             if (face.count == 3) {
               out_.triangles.push_back({ids[0], ids[1], ids[2]});
             } else {
-              quads_.push_back(ids);
+              // Its two triangles' slots, filled once the vertices are placed: a cell's
+              // triangles stay together.
+              quads_.push_back({out_.triangles.size(), ids});
+              out_.triangles.resize(out_.triangles.size() + 2);
             }
+          }
+          if (ctx_.cell_runs && out_.triangles.size() > cell_first) {
+            out_.runs.push_back({detail::cell_key(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k),
+                                 std::uint32_t(cell_first - item_triangle_begin_), false});
           }
         }
       }
     }
     place_vertices(tape);
     split_quads();
+    if (ctx_.cell_runs) mark_bending_runs(first_run);
+  }
+
+  // Tests the leaf's runs (from `first_run` on) for bending while their triangles are cached.
+  void mark_bending_runs(std::size_t first_run) {
+    const Vec3* p = out_.positions.data() + item_vertex_begin_;
+    const Triangle* tris = out_.triangles.data() + item_triangle_begin_;
+    const std::size_t end = out_.triangles.size() - item_triangle_begin_;
+    for (std::size_t r = first_run; r < out_.runs.size(); ++r) {
+      detail::CellRun& run = out_.runs[r];
+      const std::size_t next = r + 1 < out_.runs.size() ? out_.runs[r + 1].first : end;
+      run.bends =
+          detail::cell_bends(p, tris + run.first, next - run.first, ctx_.grid.h, ctx_.cos_feature);
+    }
   }
 
   // The item-local vertex of a cube edge, created (with its pending crossing) on first use.
@@ -542,13 +572,14 @@ class Worker {
   // lies inside its tetrahedron, so the choice never affects the topology.
   void split_quads() {
     const Vec3* p = out_.positions.data() + item_vertex_begin_;
-    for (const auto& q : quads_) {
+    for (const auto& [slot, q] : quads_) {
+      Triangle* t = out_.triangles.data() + slot;
       if ((p[q[0]] - p[q[2]]).squaredNorm() <= (p[q[1]] - p[q[3]]).squaredNorm()) {
-        out_.triangles.push_back({q[0], q[1], q[2]});
-        out_.triangles.push_back({q[0], q[2], q[3]});
+        t[0] = {q[0], q[1], q[2]};
+        t[1] = {q[0], q[2], q[3]};
       } else {
-        out_.triangles.push_back({q[1], q[2], q[3]});
-        out_.triangles.push_back({q[1], q[3], q[0]});
+        t[0] = {q[1], q[2], q[3]};
+        t[1] = {q[1], q[3], q[0]};
       }
     }
   }
@@ -567,15 +598,17 @@ class Worker {
   std::vector<field::Tape> tapes_;  // by depth below the item; never resized while walking
   Output out_;
   OctBox item_;
-  std::size_t item_vertex_begin_ = 0;  // the item's first vertex in out_.positions
-  KeyMap map_;                         // vertices on leaf faces, by edge key
+  std::size_t item_vertex_begin_ = 0;    // the item's first vertex in out_.positions
+  std::size_t item_triangle_begin_ = 0;  // and its first triangle in out_.triangles
+  KeyMap map_;                           // vertices on leaf faces, by edge key
   OctBox leaf_;
   std::array<int, 3> leaf_dims_{};                 // grid points of the leaf per axis
   std::uint32_t first_vertex_ = 0;                 // item-local id of the leaf's first new vertex
   std::vector<std::uint32_t> stamps_, local_ids_;  // per leaf point and edge direction
   std::uint32_t stamp_ = 0;
   std::vector<Crossing> crossings_;  // the leaf's new vertices, waiting for their positions
-  std::vector<std::array<std::uint32_t, 4>> quads_;
+  // The leaf's quads, each with the slot of its two triangles in out_.triangles.
+  std::vector<std::pair<std::size_t, std::array<std::uint32_t, 4>>> quads_;
   std::vector<double> xs_, ys_, zs_, values_, axis_;
   std::vector<std::uint8_t> inside_;
   // place_vertices() scratch
@@ -683,6 +716,8 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   ctx.stop = &stop;
   ctx.margin = 1e-7 * ctx.grid.h;
   ctx.specialize = options.specialize_tapes;
+  ctx.cell_runs = options.sharp_features;
+  ctx.cos_feature = detail::feature_cosine(options.feature_angle);
   const Grid& g = ctx.grid;
   if (options.threads < 0) {
     throw_out_of_range("mesh_shape", "threads", options.threads, "threads >= 0 (0 = all cores)");
@@ -774,7 +809,8 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   // order. Thread 0 welds each of its pieces as soon as every earlier one is welded (with one
   // or two threads its items are 0, 1, 2, ...), the rest is welded after.
   std::vector<Piece> pieces(items.size());
-  std::vector<std::size_t> vertex_base(pieces.size() + 1, 0), triangle_base(pieces.size() + 1, 0);
+  std::vector<std::size_t> vertex_base(pieces.size() + 1, 0), triangle_base(pieces.size() + 1, 0),
+      run_base(pieces.size() + 1, 0);
   std::vector<std::vector<std::uint32_t>> shared_index(pieces.size());
   KeyMap weld(4096);
   std::size_t welded = 0;
@@ -793,6 +829,7 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
     }
     vertex_base[i + 1] = vertex_base[i] + p.vertex_count - repeats;
     triangle_base[i + 1] = triangle_base[i] + p.triangle_count;
+    run_base[i + 1] = run_base[i] + p.run_count;
     if (vertex_base[i + 1] >= std::numeric_limits<std::uint32_t>::max()) {
       throw Error(ErrorCode::InvalidParameter, "resolution",
                   "mesh_shape: resolution " + format_number(g.h) +
@@ -812,7 +849,9 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   for (const Piece& p : pieces) triangle_count += p.triangle_count;
   if (triangle_count == 0) {
     throw Error(ErrorCode::InvalidParameter, "region",
-                "mesh_shape: no surface in the region: the field is positive at every grid point");
+                "mesh_shape: no grid point at resolution " + format_number(g.h) +
+                    " lies inside the solid: it is empty, or thinner than the cells everywhere "
+                    "(try a finer resolution)");
   }
   for (; welded < pieces.size(); ++welded) weld_piece(welded);
   report(0.92);
@@ -829,6 +868,7 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   for (std::size_t i = prefix; i < pieces.size(); ++i) in_place = in_place && pieces[i].worker != 0;
   std::vector<std::vector<std::uint32_t>> remaps(threads);
   TriMesh mesh;
+  std::vector<detail::CellRun> runs(run_base.back());
   Output& first = workers[0]->output();
   Vec3* vertices = nullptr;
   Triangle* triangles = nullptr;
@@ -870,6 +910,11 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
       const Triangle tri = in[k];
       out[k] = {remap[tri[0]], remap[tri[1]], remap[tri[2]]};
     }
+    for (std::size_t r = 0; r < p.run_count; ++r) {
+      detail::CellRun run = o.runs[p.run_begin + r];
+      run.first += std::uint32_t(triangle_base[i]);
+      runs[run_base[i] + r] = run;
+    }
   };
   const auto tick_from = [&](std::size_t before) {
     return [&, before](std::size_t done) {
@@ -906,7 +951,7 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   }
   for (auto& w : workers) w->output() = Output{};  // the pieces are in the mesh now
   if (options.sharp_features) {
-    detail::sharpen_features(mesh, ctx.tape,
+    detail::sharpen_features(mesh, runs, ctx.tape,
                              {.origin = g.origin,
                               .h = g.h,
                               .feature_angle_deg = options.feature_angle,

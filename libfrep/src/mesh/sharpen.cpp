@@ -11,10 +11,10 @@
 // edit that could make the mesh intersect itself is skipped; topology stays a closed manifold
 // because a fan keeps its patch's boundary and a flip keeps its quad's.
 //
-// Speed: the pass touches every triangle only a few times, in order: one scan (split over the
-// threads) finds the runs of triangles of one cell and tests each for bending, and later scans
-// look cells up per run, not per triangle, in flat open-addressing maps. Only the few cells
-// near a feature get triangle lists, and the mesh is compacted in place.
+// Speed: the mesher hands over its cells' runs of triangles, already tested for bending while
+// they were in its cache, so the pass never scans the triangles to find cells; it looks cells
+// up per run, not per triangle, in flat open-addressing maps. Only the few cells near a feature
+// get triangle lists, and the mesh is compacted in place.
 #include "sharpen.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -28,8 +28,9 @@
 #include <unordered_set>
 
 #include "frep/field/gradient_eval.hpp"
+#include "frep/field/interval_eval.hpp"
 #include "huge_pages.hpp"
-#include "triangle_overlap.hpp"
+#include "triangle_intersection.hpp"
 
 namespace frep::mesh::detail {
 namespace {
@@ -44,7 +45,7 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
 }
 
 CellKey pack(std::int64_t i, std::int64_t j, std::int64_t k) {
-  return std::uint64_t(i) | std::uint64_t(j) << 21 | std::uint64_t(k) << 42;
+  return cell_key(i, j, k);
 }
 std::array<std::int64_t, 3> unpack(CellKey key) {
   return {std::int64_t(key & kAxisMask), std::int64_t(key >> 21 & kAxisMask),
@@ -114,21 +115,70 @@ class FlatMap {
   std::size_t mask_ = 0, size_ = 0;
 };
 
+// A set of cells, as bits in blocks of 8 x 8 x 8 cells: the mesher's runs come leaf by leaf,
+// so a scan of them in order mostly stays in one block, and a lookup is a bit test.
+class CellSet {
+ public:
+  explicit CellSet(std::size_t expected_cells) : blocks_(expected_cells / 8) {}
+  void insert(CellKey c) {
+    const auto fresh = std::uint32_t(bits_.size());
+    const std::uint32_t b = blocks_.find_or_insert(block_of(c), fresh);
+    if (b == fresh) bits_.push_back({});
+    bits_[b][bit_of(c) >> 6] |= std::uint64_t(1) << (bit_of(c) & 63);
+  }
+  // Lookups that remember the last block.
+  class Cursor {
+   public:
+    explicit Cursor(const CellSet& set) : set_(set) {}
+    bool contains(CellKey c) {
+      const CellKey block = block_of(c);
+      if (block != block_) {
+        block_ = block;
+        const std::uint32_t b = set_.blocks_.find(block);
+        bits_ = b == kNone ? nullptr : &set_.bits_[b];
+      }
+      return bits_ && ((*bits_)[bit_of(c) >> 6] >> (bit_of(c) & 63) & 1);
+    }
+
+   private:
+    const CellSet& set_;
+    CellKey block_ = ~CellKey(0);
+    const std::array<std::uint64_t, 8>* bits_ = nullptr;
+  };
+
+ private:
+  static CellKey block_of(CellKey c) {
+    const auto q = unpack(c);
+    return pack(q[0] >> 3, q[1] >> 3, q[2] >> 3);
+  }
+  static unsigned bit_of(CellKey c) {
+    const auto q = unpack(c);
+    return unsigned(q[0] & 7) | unsigned(q[1] & 7) << 3 | unsigned(q[2] & 7) << 6;
+  }
+  FlatMap blocks_;
+  std::vector<std::array<std::uint64_t, 8>> bits_;
+};
+
 // Everything sharpen_features works on: the triangles (the mesher's, then fans and flips
-// appended), which are alive, and a grid hash of their boxes for the overlap checks.
+// appended), which are alive, and where to find them for the overlap checks: the mesher's by
+// their cell's run, the added ones in a grid hash of their boxes.
 class Workspace {
  public:
-  // Only triangles passed to watch() take part in overlap checks: the caller watches every
-  // triangle within two cells of any edit.
+  // Only watched triangles take part in overlap checks: the caller watches the cells within
+  // one cell of any edit.
   Workspace(TriMesh& mesh, const SharpenOptions& o) : mesh_(mesh), o_(o) {}
-  // Called before the first watch(), when it is known that there will be edits.
-  void start(std::size_t expected_cells) {
+  // Called before the first watch_run(), when it is known that there will be edits.
+  // The maps grow as needed; sizing them close spares page faults on fresh memory.
+  void start(std::size_t expected_runs, std::size_t expected_added_cells) {
     alive_.assign(mesh_.triangles.size(), true);
-    grid_ = FlatMap(expected_cells);
+    grid_ = FlatMap(expected_added_cells);
+    cell_runs_ = FlatMap(expected_runs);
   }
-  void watch(std::uint32_t t) {
-    register_triangle(t);
-    watched_.push_back(t);
+  // Watches the mesher's triangles [first, end) of `cell` (each cell has one run).
+  void watch_run(CellKey cell, std::uint32_t first, std::uint32_t end) {
+    cell_runs_.find_or_insert(cell, std::uint32_t(run_ranges_.size()));
+    run_ranges_.push_back({first, end});
+    for (std::uint32_t t = first; t < end; ++t) watched_.push_back(t);
   }
   /// The watched triangles and every added one.
   const std::vector<std::uint32_t>& watched() const { return watched_; }
@@ -156,14 +206,23 @@ class Workspace {
   bool fits(const std::vector<Triangle>& fresh, const std::unordered_set<std::uint32_t>& replaced) {
     for (const Triangle& f : fresh) {
       const TrianglePoints p = points(f);
-      for (std::uint32_t t : nearby(p)) {
+      const Box3 box = box_of(p);
+      for (std::uint32_t t : nearby(box)) {
         if (!alive_[t] || replaced.count(t)) continue;
-        if (triangles_overlap(p, points(mesh_.triangles[t]))) return false;
+        const Triangle& other = mesh_.triangles[t];
+        const TrianglePoints q = points(other);
+        // Disjoint boxes (an exact comparison) cannot hold meeting triangles.
+        const Box3 other_box = box_of(q);
+        if ((other_box.lo.array() > box.hi.array()).any() ||
+            (other_box.hi.array() < box.lo.array()).any())
+          continue;
+        if (triangles_intersect(f, p, other, q)) return false;
       }
     }
     for (std::size_t i = 0; i < fresh.size(); ++i)
       for (std::size_t j = i + 1; j < fresh.size(); ++j)
-        if (triangles_overlap(points(fresh[i]), points(fresh[j]))) return false;
+        if (triangles_intersect(fresh[i], points(fresh[i]), fresh[j], points(fresh[j])))
+          return false;
     return true;
   }
 
@@ -175,7 +234,8 @@ class Workspace {
     const auto id = std::uint32_t(mesh_.triangles.size());
     mesh_.triangles.push_back(t);
     alive_.push_back(true);
-    watch(id);
+    register_triangle(id);
+    watched_.push_back(id);
     return id;
   }
   bool alive(std::uint32_t t) const { return alive_[t]; }
@@ -231,18 +291,21 @@ class Workspace {
   }
 
  private:
+  static Box3 box_of(const TrianglePoints& p) {
+    return {p[0].cwiseMin(p[1]).cwiseMin(p[2]), p[0].cwiseMax(p[1]).cwiseMax(p[2])};
+  }
+  // The cells `b` meets, each once.
   template <class F>
-  void for_cells(const TrianglePoints& p, F f) const {
-    Box3 b = Box3::empty();
-    for (const Vec3& v : p) b = b.united({v, v});
+  void for_cells(const Box3& b, F f) const {
     const auto lo = unpack(cell_of(b.lo)), hi = unpack(cell_of(b.hi));
     for (auto k = lo[2]; k <= hi[2]; ++k)
       for (auto j = lo[1]; j <= hi[1]; ++j)
         for (auto i = lo[0]; i <= hi[0]; ++i) f(pack(i, j, k));
   }
-  // The grid: per cell a singly linked list of triangles in nodes_, its head in heads_.
+  // The grid of added triangles: per cell a singly linked list of triangles in nodes_, its
+  // head in heads_.
   void register_triangle(std::uint32_t t) {
-    for_cells(points(mesh_.triangles[t]), [&](CellKey c) {
+    for_cells(box_of(points(mesh_.triangles[t])), [&](CellKey c) {
       const auto fresh = std::uint32_t(heads_.size());
       const std::uint32_t h = grid_.find_or_insert(c, fresh);
       if (h == fresh) heads_.push_back(kNone);
@@ -250,13 +313,21 @@ class Workspace {
       heads_[h] = std::uint32_t(nodes_.size() - 1);
     });
   }
-  std::vector<std::uint32_t> nearby(const TrianglePoints& p) const {
+  // The watched triangles that may meet box `b`: added ones registered in a cell it meets,
+  // and the mesher's of every cell whose closed box it meets (a mesher triangle lies in its
+  // cell but may touch the faces shared with neighbours, hence the slightly grown box).
+  std::vector<std::uint32_t> nearby(const Box3& b) const {
     std::vector<std::uint32_t> out;
-    for_cells(p, [&](CellKey c) {
+    for_cells(b, [&](CellKey c) {
       const std::uint32_t h = grid_.find(c);
       if (h == kNone) return;
       for (std::uint32_t i = heads_[h]; i != kNone; i = nodes_[i].next)
         out.push_back(nodes_[i].triangle);
+    });
+    for_cells(b.expanded(1e-6 * o_.h), [&](CellKey c) {
+      const std::uint32_t r = cell_runs_.find(c);
+      if (r == kNone) return;
+      for (std::uint32_t t = run_ranges_[r].first; t < run_ranges_[r].second; ++t) out.push_back(t);
     });
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -270,7 +341,8 @@ class Workspace {
   };
   std::vector<bool> alive_;
   std::vector<std::uint32_t> watched_, killed_;
-  FlatMap grid_;
+  FlatMap grid_, cell_runs_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> run_ranges_;
   std::vector<std::uint32_t> heads_;
   std::vector<Node> nodes_;
 };
@@ -321,18 +393,25 @@ std::vector<std::uint32_t> disk_boundary(const TriMesh& m, const std::vector<std
 class FeatureProbe {
  public:
   FeatureProbe(const std::shared_ptr<const field::Tape>& tape, const SharpenOptions& o)
-      : grad_(tape), o_(o) {}
+      : grad_(tape), o_(o), tape_(tape.get()) {}
+
+  // Probes until the next focus() stay in `box`: they use the tape specialised to it, when
+  // that is shorter enough to pay for the specialisation.
+  void focus(const Box3& box) {
+    ie_.eval(grad_.tape(), box);
+    tape_ = ie_.specialize(local_, 0.8) ? &local_ : &grad_.tape();
+  }
 
   // The field's unit gradient; where forward differentiation gives nothing (a kink met
   // exactly, e.g. sqrt(q²) at q = +0), central differences at a small fraction of a cell.
   std::optional<Vec3> normal(const Vec3& p) {
-    Vec3 g = grad_.eval(p).gradient;
+    Vec3 g = grad_.eval(*tape_, p).gradient;
     if (!(g.norm() > 1e-12) || !g.allFinite()) {
       const double d = 1e-4 * o_.h;
       for (int i = 0; i < 3; ++i) {
         Vec3 a = p, b = p;
         a[i] += d, b[i] -= d;
-        g[i] = grad_.eval(a).value - grad_.eval(b).value;
+        g[i] = grad_.eval(*tape_, a).value - grad_.eval(*tape_, b).value;
       }
     }
     const double len = g.norm();
@@ -365,7 +444,7 @@ class FeatureProbe {
 
   // Distance-like residual |F| / |∇F| at x.
   double residual(const Vec3& x) {
-    const field::ValueGradient vg = grad_.eval(x);
+    const field::ValueGradient vg = grad_.eval(*tape_, x);
     const double g = vg.gradient.norm();
     return g > 0 ? std::abs(vg.value) / g : std::numeric_limits<double>::infinity();
   }
@@ -373,6 +452,9 @@ class FeatureProbe {
  private:
   field::GradientEvaluator grad_;
   const SharpenOptions& o_;
+  field::IntervalEvaluator ie_;
+  field::Tape local_;
+  const field::Tape* tape_;  // the one probes use
 };
 
 bool bends(const std::vector<Vec3>& n, double cos_feature) {
@@ -380,55 +462,6 @@ bool bends(const std::vector<Vec3>& n, double cos_feature) {
     for (std::size_t j = i + 1; j < n.size(); ++j)
       if (n[i].dot(n[j]) < cos_feature) return true;
   return false;
-}
-
-// Consecutive triangles in one cell: [begin, next run's begin).
-struct Run {
-  CellKey key;
-  std::uint32_t begin;
-};
-
-// The runs starting in triangles [lo, hi) (the last may reach past hi), and the keys of those
-// whose triangles bend. A run is a triangle's cell (its centroid's: each lies inside one); the
-// mesher emits a cell's triangles together, so runs are tested for bending without any map; a
-// cell split over several runs may be missed, which only leaves it unsharpened.
-void scan_runs(const Workspace& ws, std::size_t lo, std::size_t hi, double cos_feature,
-               std::vector<Run>& runs, std::vector<CellKey>& bending) {
-  const TriMesh& m = ws.mesh();
-  const std::size_t n = m.triangles.size();
-  auto key = [&](std::size_t t) {
-    const TrianglePoints p = ws.points(m.triangles[t]);
-    return ws.cell_of((p[0] + p[1] + p[2]) / 3);
-  };
-  // Slivers (which marching tetrahedra makes) have unreliable normals: only triangles of a
-  // reasonable area vote.
-  const double h = ws.options().h;
-  const double min_area2 = std::pow(0.02 * h * h, 2);
-  std::vector<Vec3> fn;
-  std::size_t t = lo;
-  if (t > 0 && t < hi) {  // skip the end of a run that started before lo
-    const CellKey before = key(t - 1);
-    while (t < hi && key(t) == before) ++t;
-  }
-  if (t >= hi) return;
-  CellKey k = key(t);
-  while (t < hi) {
-    const std::size_t begin = t;
-    CellKey next = k;
-    fn.clear();
-    for (; t < n; ++t) {
-      if (t > begin) {
-        next = key(t);
-        if (next != k) break;
-      }
-      const TrianglePoints p = ws.points(m.triangles[t]);
-      const Vec3 c = (p[1] - p[0]).cross(p[2] - p[0]);
-      if (c.squaredNorm() > 4 * min_area2) fn.push_back(c.normalized());
-    }
-    runs.push_back({k, std::uint32_t(begin)});
-    if (t - begin >= 2 && bends(fn, cos_feature)) bending.push_back(k);
-    k = next;
-  }
 }
 
 // A cell whose surface bends: its triangles, boundary loop, normals there, and QEF point.
@@ -441,52 +474,55 @@ struct FeatureCell {
 
 }  // namespace
 
-SharpenStats sharpen_features(TriMesh& mesh, const std::shared_ptr<const field::Tape>& tape,
+bool cell_bends(const Vec3* positions, const Triangle* tris, std::size_t count, double h,
+                double cos_feature) {
+  if (count < 2) return false;
+  // Only triangles of at least 2% of a cell face's area vote.
+  const double min_area2 = std::pow(0.02 * h * h, 2);
+  Vec3 normals[16];
+  std::size_t voters = 0;
+  for (std::size_t t = 0; t < count && voters < 16; ++t) {
+    const Vec3 &a = positions[tris[t][0]], &b = positions[tris[t][1]], &c = positions[tris[t][2]];
+    const Vec3 n = (b - a).cross(c - a);
+    if (n.squaredNorm() > 4 * min_area2) normals[voters++] = n.normalized();
+  }
+  for (std::size_t i = 0; i < voters; ++i)
+    for (std::size_t j = i + 1; j < voters; ++j)
+      if (normals[i].dot(normals[j]) < cos_feature) return true;
+  return false;
+}
+
+double feature_cosine(double feature_angle_deg) {
+  return std::cos(feature_angle_deg * std::numbers::pi / 180);
+}
+
+SharpenStats sharpen_features(TriMesh& mesh, const std::vector<CellRun>& runs,
+                              const std::shared_ptr<const field::Tape>& tape,
                               const SharpenOptions& options) {
   SharpenStats stats;
-  const double cos_feature = std::cos(options.feature_angle_deg * std::numbers::pi / 180);
+  const double cos_feature = feature_cosine(options.feature_angle_deg);
   const unsigned threads = std::max(1u, options.threads);
   Workspace ws(mesh, options);
   const std::size_t n = mesh.triangles.size();
   const std::size_t original_vertices = mesh.vertices.size();
 
-  // Runs and bending cells, each thread scanning a contiguous part of the triangles.
-  std::vector<Run> runs;
-  std::vector<CellKey> keys;  // of the bending cells, sorted
-  {
-    // Part 0 goes straight into `runs`; fresh arrays are on huge pages (first-touch faults of
-    // 4 KB pages would cost more than the scan on a virtual machine).
-    const unsigned parts = n < 65536 ? 1u : threads;
-    std::vector<std::vector<Run>> part_runs(parts);
-    std::vector<std::vector<CellKey>> part_bending(parts);
-    auto scan = [&](unsigned i) {
-      std::vector<Run>& out = i == 0 ? runs : part_runs[i];
-      make_room(out, n / parts / 3 + 16);
-      scan_runs(ws, n * i / parts, n * (i + 1) / parts, cos_feature, out, part_bending[i]);
-    };
-    std::vector<std::thread> pool;
-    for (unsigned i = 1; i < parts; ++i) pool.emplace_back(scan, i);
-    scan(0);
-    for (auto& t : pool) t.join();
-    std::size_t more = 1;
-    for (unsigned i = 1; i < parts; ++i) more += part_runs[i].size();
-    make_room(runs, more);
-    for (unsigned i = 0; i < parts; ++i) {
-      runs.insert(runs.end(), part_runs[i].begin(), part_runs[i].end());
-      keys.insert(keys.end(), part_bending[i].begin(), part_bending[i].end());
-    }
-    runs.push_back({0, std::uint32_t(n)});  // sentinel: the end of the last run
-  }
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  // The bending cells' keys, sorted (each cell has one run, so they are distinct).
+  std::vector<CellKey> keys;
+  for (const CellRun& r : runs)
+    if (r.bends) keys.push_back(r.cell);
   if (keys.empty()) return stats;
+  std::sort(keys.begin(), keys.end());
+  // Triangles of run r: [runs[r].first, end_of(r)).
+  auto end_of = [&](std::size_t r) {
+    return r + 1 < runs.size() ? runs[r + 1].first : std::uint32_t(n);
+  };
   FlatMap bending(keys.size());
   for (std::uint32_t i = 0; i < keys.size(); ++i) bending.find_or_insert(keys[i], i);
   std::vector<std::vector<std::uint32_t>> bending_tris(keys.size());
-  for (std::size_t r = 0; r + 1 < runs.size(); ++r) {
-    const std::uint32_t c = bending.find(runs[r].key);
-    if (c == kNone) continue;
-    for (std::uint32_t t = runs[r].begin; t < runs[r + 1].begin; ++t) bending_tris[c].push_back(t);
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (!runs[r].bends) continue;
+    std::vector<std::uint32_t>& tris = bending_tris[bending.find(runs[r].cell)];
+    for (std::uint32_t t = runs[r].first; t < end_of(r); ++t) tris.push_back(t);
   }
 
   // Probe the bending cells in parallel: loop, normals at the loop, QEF point.
@@ -502,6 +538,7 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::shared_ptr<const field::
         c.tris = bending_tris[i];
         c.loop = disk_boundary(mesh, c.tris);
         if (c.loop.empty()) continue;
+        probe.focus(ws.cell_box(c.key).expanded(1e-3 * options.h));
         std::vector<Vec3> pts;
         bool ok = true;
         for (std::uint32_t v : c.loop) {
@@ -530,13 +567,7 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::shared_ptr<const field::
   if (feature_cells == 0) return stats;
   // Every edit stays within the cells of feature cells and of their QEF points (merge targets);
   // their one-cell neighbourhood holds every triangle an edit's checks must see.
-  FlatMap active(16 * feature_cells);
-  // A bit per hashed cell key, so most runs (far from any feature) skip the map lookup.
-  constexpr int kFilterBits = 21;
-  std::vector<std::uint64_t> filter(std::size_t(1) << (kFilterBits - 6), 0);
-  auto filter_bit = [](CellKey k) {
-    return std::size_t((k * 0x9e3779b97f4a7c15ULL) >> (64 - kFilterBits));
-  };
+  CellSet active(feature_cells);
   FlatMap targets(feature_cells);  // merge targets that are not bending cells
   std::vector<std::vector<std::uint32_t>> target_tris;
   for (const auto& c : probed) {
@@ -552,22 +583,19 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::shared_ptr<const field::
           for (int dx = -1; dx <= 1; ++dx) {
             const std::int64_t i = q[0] + dx, j = q[1] + dy, kk = q[2] + dz;
             if (i < 0 || j < 0 || kk < 0) continue;
-            const CellKey key = pack(i, j, kk);
-            active.find_or_insert(key, 0);
-            filter[filter_bit(key) >> 6] |= std::uint64_t(1) << (filter_bit(key) & 63);
+            active.insert(pack(i, j, kk));
           }
     }
   }
-  ws.start(2 * active.size());
-  for (std::size_t r = 0; r + 1 < runs.size(); ++r) {
-    const CellKey key = runs[r].key;
-    if (!(filter[filter_bit(key) >> 6] >> (filter_bit(key) & 63) & 1) || active.find(key) == kNone)
-      continue;
+  ws.start(6 * feature_cells, 4 * feature_cells);
+  CellSet::Cursor in_active(active);
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const CellKey key = runs[r].cell;
+    if (!in_active.contains(key)) continue;
+    ws.watch_run(key, runs[r].first, end_of(r));
     const std::uint32_t target = targets.find(key);
-    for (std::uint32_t t = runs[r].begin; t < runs[r + 1].begin; ++t) {
-      ws.watch(t);
-      if (target != kNone) target_tris[target].push_back(t);
-    }
+    if (target != kNone)
+      for (std::uint32_t t = runs[r].first; t < end_of(r); ++t) target_tris[target].push_back(t);
   }
   // A cell's triangles, or null when it has none.
   auto tris_of = [&](CellKey k) -> const std::vector<std::uint32_t>* {

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The exact geometric checks of validate(): the only translation unit that includes CGAL.
+// The exact geometric checks of validate() and the exact triangle test of the local mesh
+// edits: the mesh layer's only translation unit that includes CGAL.
 #include "validate_cgal.hpp"
+
+#include "triangle_intersection.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Intersections_3/Segment_3_Triangle_3.h>
@@ -37,9 +40,45 @@ bool repeated_index(const Triangle& t) {
   return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
 }
 
-// The soup's own intersection test, with shared vertex indices as adjacency: the same rule
-// PMP uses on a halfedge mesh (touching along a shared edge or at a shared vertex is not an
-// intersection, overlapping is), so it also holds where no halfedge mesh can be built.
+// Whether triangles s and t (corner indices; corners at ps, pt) meet in more than the corners
+// they share by index: the rule PMP uses on a halfedge mesh (touching along a shared edge or at
+// a shared vertex is not an intersection, overlapping is), so it also holds where no halfedge
+// mesh can be built. Neither triangle may be degenerate.
+bool intersect_beyond_shared(const Triangle& s, const std::array<Point, 3>& ps, const Triangle& t,
+                             const std::array<Point, 3>& pt) {
+  int si[3], ti[3], shared = 0;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (s[i] == t[j]) {
+        si[shared] = i;
+        ti[shared] = j;
+        ++shared;
+      }
+    }
+  }
+  if (shared == 3) return true;  // the same triangle twice: they overlap entirely
+  if (shared == 2) {
+    // The two third corners: an overlap needs them in one plane, on the same side of the
+    // shared edge. Otherwise the triangles meet in the edge only.
+    const Point &u = ps[si[0]], &v = ps[si[1]];
+    const Point &ws = ps[3 - si[0] - si[1]], &wt = pt[3 - ti[0] - ti[1]];
+    return CGAL::coplanar(u, v, ws, wt) &&
+           CGAL::coplanar_orientation(u, v, ws, wt) == CGAL::POSITIVE;
+  }
+  const Triangle3 ts(ps[0], ps[1], ps[2]);
+  const Triangle3 tt(pt[0], pt[1], pt[2]);
+  if (shared == 1) {
+    // Two triangles with a common corner meet in more than it exactly when the edge opposite
+    // that corner in one of them reaches the other.
+    const int i = si[0], j = ti[0];
+    const Segment opposite_s(ps[(i + 1) % 3], ps[(i + 2) % 3]);
+    const Segment opposite_t(pt[(j + 1) % 3], pt[(j + 2) % 3]);
+    return CGAL::do_intersect(ts, opposite_t) || CGAL::do_intersect(tt, opposite_s);
+  }
+  return CGAL::do_intersect(ts, tt);
+}
+
+// intersect_beyond_shared() on two faces of a soup.
 class SoupIntersection {
  public:
   SoupIntersection(const std::vector<Point>& p, const TriMesh& m) : p_(p), m_(m) {}
@@ -47,36 +86,8 @@ class SoupIntersection {
   bool operator()(std::size_t a, std::size_t b) const {
     const Triangle& s = m_.triangles[a];
     const Triangle& t = m_.triangles[b];
-    int si[3], ti[3], shared = 0;
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) {
-        if (s[i] == t[j]) {
-          si[shared] = i;
-          ti[shared] = j;
-          ++shared;
-        }
-      }
-    }
-    if (shared == 3) return true;  // the same triangle twice: they overlap entirely
-    if (shared == 2) {
-      // The two third corners: an overlap needs them in one plane, on the same side of the
-      // shared edge. Otherwise the triangles meet in the edge only.
-      const std::uint32_t u = s[si[0]], v = s[si[1]];
-      const std::uint32_t ws = s[3 - si[0] - si[1]], wt = t[3 - ti[0] - ti[1]];
-      return CGAL::coplanar(p_[u], p_[v], p_[ws], p_[wt]) &&
-             CGAL::coplanar_orientation(p_[u], p_[v], p_[ws], p_[wt]) == CGAL::POSITIVE;
-    }
-    const Triangle3 ts(p_[s[0]], p_[s[1]], p_[s[2]]);
-    const Triangle3 tt(p_[t[0]], p_[t[1]], p_[t[2]]);
-    if (shared == 1) {
-      // Two triangles with a common corner meet in more than it exactly when the edge opposite
-      // that corner in one of them reaches the other.
-      const int i = si[0], j = ti[0];
-      const Segment opposite_s(p_[s[(i + 1) % 3]], p_[s[(i + 2) % 3]]);
-      const Segment opposite_t(p_[t[(j + 1) % 3]], p_[t[(j + 2) % 3]]);
-      return CGAL::do_intersect(ts, opposite_t) || CGAL::do_intersect(tt, opposite_s);
-    }
-    return CGAL::do_intersect(ts, tt);
+    return intersect_beyond_shared(s, {p_[s[0]], p_[s[1]], p_[s[2]]}, t,
+                                   {p_[t[0]], p_[t[1]], p_[t[2]]});
   }
 
  private:
@@ -160,6 +171,18 @@ void mesh_checks(const std::vector<Point>& points, const TriMesh& m, std::size_t
 }
 
 }  // namespace
+
+bool triangles_intersect(const Triangle& s, const TrianglePoints& ps, const Triangle& t,
+                         const TrianglePoints& pt) {
+  auto exact = [](const TrianglePoints& p) {
+    return std::array<Point, 3>{Point(p[0].x(), p[0].y(), p[0].z()),
+                                Point(p[1].x(), p[1].y(), p[1].z()),
+                                Point(p[2].x(), p[2].y(), p[2].z())};
+  };
+  const std::array<Point, 3> qs = exact(ps), qt = exact(pt);
+  if (CGAL::collinear(qs[0], qs[1], qs[2]) || CGAL::collinear(qt[0], qt[1], qt[2])) return true;
+  return intersect_beyond_shared(s, qs, t, qt);
+}
 
 GeometricChecks geometric_checks(const TriMesh& m, bool polygon_mesh, std::size_t max_pairs) {
   GeometricChecks out;

@@ -20,6 +20,9 @@ class GradientEvaluator {
  public:
   explicit GradientEvaluator(std::shared_ptr<const Tape> tape);
   ValueGradient eval(const Vec3& p);
+  /// The same with `tape` instead of the evaluator's own: a specialisation of it (see
+  /// IntervalEvaluator::specialize), which gives the same values in its box, faster.
+  ValueGradient eval(const Tape& tape, const Vec3& p);
   /// Batch form: value[i], gx[i], gy[i], gz[i] at (x[i], y[i], z[i]); all spans one length.
   void eval(std::span<const double> x, std::span<const double> y, std::span<const double> z,
             std::span<double> value, std::span<double> gx, std::span<double> gy,
