@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // decimate(): OpenMesh's decimater with quadric priorities, a Hausdorff bound, a normal-flip
-// guard and an optional aspect-ratio guard; the error is then measured on the result.
+// guard, our guard against folded stars and an optional aspect-ratio guard; the error is then
+// measured on the result.
 #include "frep/mesh/decimate.hpp"
 
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
@@ -15,10 +16,85 @@
 #include "frep/error.hpp"
 #include "openmesh_bridge.hpp"
 #include "triangle_grid.hpp"
+#include "triangle_intersection.hpp"
 
 namespace frep::mesh {
 
 using detail::OpenTriMesh;
+
+namespace {
+
+// Refuses a collapse after which a changed triangle would cross or fold over another triangle
+// near it (the exact rule of validate()). The normal-flip guard misses folds that keep every
+// normal, such as a star winding twice around its vertex in a flat region.
+template <class MeshT>
+class ModSimpleStarT : public OpenMesh::Decimater::ModBaseT<MeshT> {
+ public:
+  DECIMATING_MODULE(ModSimpleStarT, MeshT, SimpleStar);
+  explicit ModSimpleStarT(MeshT& mesh) : Base(mesh, true) {}
+
+  float collapse_priority(const CollapseInfo& ci) override {
+    const Mesh& m = Base::mesh();
+    changed_.clear();
+    around_.clear();
+    auto corners = [&](typename Mesh::FaceHandle f) {
+      Corners c;
+      int k = 0;
+      for (auto v : m.fv_range(f)) {
+        const auto w = v == ci.v0 ? ci.v1 : v;
+        const auto& p = m.point(w);
+        c.face = f;
+        c.index[k] = std::uint32_t(w.idx());
+        c.points[k] = Vec3(p[0], p[1], p[2]);
+        ++k;
+      }
+      return c;
+    };
+    // v0's triangles (but fl and fr) change: v0 -> v1. Each is tested against the others and
+    // against what stays around them: v1's own triangles and the neighbours across their edges
+    // away from v0 (in a manifold mesh only fl and fr hold both v0 and v1).
+    for (auto f : m.vf_range(ci.v0))
+      if (f != ci.fl && f != ci.fr) changed_.push_back(corners(f));
+    auto is_new = [&](typename Mesh::FaceHandle f) {
+      if (!f.is_valid() || f == ci.fl || f == ci.fr) return false;
+      for (const Corners& c : changed_)
+        if (c.face == f) return false;
+      for (const Corners& c : around_)
+        if (c.face == f) return false;
+      return true;
+    };
+    for (auto f : m.vf_range(ci.v1))
+      if (is_new(f)) around_.push_back(corners(f));
+    for (std::size_t i = 0, n = changed_.size(); i < n; ++i) {
+      for (auto h : m.fh_range(changed_[i].face)) {
+        if (m.from_vertex_handle(h) == ci.v0 || m.to_vertex_handle(h) == ci.v0) continue;
+        const auto f = m.opposite_face_handle(h);
+        if (is_new(f)) around_.push_back(corners(f));
+      }
+    }
+    for (std::size_t i = 0; i < changed_.size(); ++i) {
+      const Corners& c = changed_[i];
+      for (std::size_t j = i + 1; j < changed_.size(); ++j)
+        if (crossing(c, changed_[j])) return float(Base::ILLEGAL_COLLAPSE);
+      for (const Corners& d : around_)
+        if (crossing(c, d)) return float(Base::ILLEGAL_COLLAPSE);
+    }
+    return float(Base::LEGAL_COLLAPSE);
+  }
+
+ private:
+  struct Corners {
+    typename Mesh::FaceHandle face;
+    Triangle index;
+    detail::TrianglePoints points;
+  };
+  static bool crossing(const Corners& a, const Corners& b) {
+    return detail::triangles_intersect(a.index, a.points, b.index, b.points);
+  }
+  std::vector<Corners> changed_, around_;
+};
+
+}  // namespace
 
 DecimateStats decimate(TriMesh& mesh, const DecimateOptions& o) {
   require(std::isfinite(o.max_error) && o.max_error > 0, "decimate", "max_error", o.max_error,
@@ -51,6 +127,8 @@ DecimateStats decimate(TriMesh& mesh, const DecimateOptions& o) {
     OpenMesh::Decimater::ModNormalFlippingT<OpenTriMesh>::Handle flipping;
     dec.add(flipping);
     dec.module(flipping).set_max_normal_deviation(o.max_normal_deviation_deg);
+    ModSimpleStarT<OpenTriMesh>::Handle simple_star;
+    dec.add(simple_star);
     OpenMesh::Decimater::ModAspectRatioT<OpenTriMesh>::Handle aspect;
     if (o.max_aspect_ratio > 0) {
       dec.add(aspect);

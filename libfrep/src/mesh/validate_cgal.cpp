@@ -179,6 +179,23 @@ bool triangles_intersect(const Triangle& s, const TrianglePoints& ps, const Tria
                                 Point(p[1].x(), p[1].y(), p[1].z()),
                                 Point(p[2].x(), p[2].y(), p[2].z())};
   };
+  // Neighbours across an edge (most pairs an edit tests) fold over one another only when
+  // their third corners lie on one side of the edge, in one plane. Deciding that a fold is
+  // exactly flat takes exact arithmetic, so this is conservative instead: a fold closed to
+  // within 1e-9 rad counts as one, which no validate() failure escapes.
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (s[i] != t[(j + 1) % 3] || s[(i + 1) % 3] != t[j]) continue;
+      const Vec3 &u = ps[i], &v = ps[(i + 1) % 3];
+      const Vec3 e = (v - u).normalized();
+      Vec3 a = ps[(i + 2) % 3] - u, b = pt[(j + 2) % 3] - u;
+      a -= e * e.dot(a);
+      b -= e * e.dot(b);
+      const double la = a.norm(), lb = b.norm();
+      if (!(la > 0 && lb > 0)) return true;  // a degenerate triangle
+      return a.dot(b) > 0 && a.cross(b).norm() <= 1e-9 * la * lb;
+    }
+  }
   const std::array<Point, 3> qs = exact(ps), qt = exact(pt);
   if (CGAL::collinear(qs[0], qs[1], qs[2]) || CGAL::collinear(qt[0], qt[1], qt[2])) return true;
   return intersect_beyond_shared(s, qs, t, qt);
