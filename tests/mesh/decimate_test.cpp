@@ -11,8 +11,10 @@
 #include <string>
 
 #include "frep/error.hpp"
+#include "frep/field/bounds.hpp"
 #include "frep/mesh/mesher.hpp"
 #include "frep/model.hpp"
+#include "frep/parts/part.hpp"
 #include "util/mesh_checks.hpp"
 
 namespace frep::mesh {
@@ -116,6 +118,23 @@ TEST(decimate, error_bound_wins_over_the_budget) {
   EXPECT_GT(st.triangles_after, o.target_triangles);
   EXPECT_LT(st.triangles_after, st.triangles_before);
   EXPECT_LE(st.max_error, o.max_error * (1 + 1e-6));
+  EXPECT_TRUE(test::is_valid_solid(m));
+}
+
+// The corkscrew as the STEP writer decimates it (cells of 1/40 of its size, error 1/1000): its
+// helix's turns and flat end caps are where collapses could fold triangles over their
+// neighbours (OpenMesh's normal-flip guard alone left 7 crossing pairs here).
+TEST(decimate, corkscrew_stays_free_of_self_intersections) {
+  const model::Shape s = parts::build(*parts::find_part("corkscrew")).front().shape;
+  const double size = field::bounds(s).size().maxCoeff();
+  MeshOptions mo;
+  mo.resolution = size / 40;
+  TriMesh m = mesh_shape(s, mo);
+  DecimateOptions o;
+  o.max_error = size / 1000;
+  const DecimateStats st = decimate(m, o);
+  EXPECT_LT(st.triangles_after, st.triangles_before / 2);
+  EXPECT_LE(st.max_error, o.max_error);
   EXPECT_TRUE(test::is_valid_solid(m));
 }
 

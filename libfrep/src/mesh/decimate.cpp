@@ -4,14 +4,17 @@
 // measured on the result.
 #include "frep/mesh/decimate.hpp"
 
-#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/BaseDecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
 #include <OpenMesh/Tools/Decimater/ModHausdorffT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <queue>
+#include <vector>
 
 #include "frep/error.hpp"
 #include "openmesh_bridge.hpp"
@@ -26,15 +29,18 @@ namespace {
 
 // Refuses a collapse after which a changed triangle would cross or fold over another triangle
 // near it (the exact rule of validate()). The normal-flip guard misses folds that keep every
-// normal, such as a star winding twice around its vertex in a flat region.
+// normal, such as a star winding twice around its vertex in a flat region. It costs the square
+// of the valence, which grows large in flat regions, so the decimater asks it only once a
+// collapse is about to happen, not for every priority.
 template <class MeshT>
-class ModSimpleStarT : public OpenMesh::Decimater::ModBaseT<MeshT> {
+class FoldGuardT {
  public:
-  DECIMATING_MODULE(ModSimpleStarT, MeshT, SimpleStar);
-  explicit ModSimpleStarT(MeshT& mesh) : Base(mesh, true) {}
+  using Mesh = MeshT;
+  using CollapseInfo = OpenMesh::Decimater::CollapseInfoT<MeshT>;
+  explicit FoldGuardT(const MeshT& mesh) : mesh_(mesh) {}
 
-  float collapse_priority(const CollapseInfo& ci) override {
-    const Mesh& m = Base::mesh();
+  bool allows(const CollapseInfo& ci) {
+    const Mesh& m = mesh_;
     changed_.clear();
     around_.clear();
     auto corners = [&](typename Mesh::FaceHandle f) {
@@ -75,11 +81,11 @@ class ModSimpleStarT : public OpenMesh::Decimater::ModBaseT<MeshT> {
     for (std::size_t i = 0; i < changed_.size(); ++i) {
       const Corners& c = changed_[i];
       for (std::size_t j = i + 1; j < changed_.size(); ++j)
-        if (crossing(c, changed_[j])) return float(Base::ILLEGAL_COLLAPSE);
+        if (crossing(c, changed_[j])) return false;
       for (const Corners& d : around_)
-        if (crossing(c, d)) return float(Base::ILLEGAL_COLLAPSE);
+        if (crossing(c, d)) return false;
     }
-    return float(Base::LEGAL_COLLAPSE);
+    return true;
   }
 
  private:
@@ -91,7 +97,75 @@ class ModSimpleStarT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   static bool crossing(const Corners& a, const Corners& b) {
     return detail::triangles_intersect(a.index, a.points, b.index, b.points);
   }
+  const MeshT& mesh_;
   std::vector<Corners> changed_, around_;
+};
+
+// Greedy decimation as in OpenMesh's DecimaterT (cheapest collapse first, priorities updated
+// around each collapse), except that `recheck` judges a collapse again when it reaches the front
+// of the queue. DecimaterT re-judges only the removed vertex's neighbours after a collapse, so a
+// check looking further (the fold guard above tests the changed triangles' neighbours) would
+// otherwise act on a stale neighbourhood.
+template <class MeshT>
+class LazyDecimaterT : public OpenMesh::Decimater::BaseDecimaterT<MeshT> {
+ public:
+  using Base = OpenMesh::Decimater::BaseDecimaterT<MeshT>;
+  using CollapseInfo = typename Base::CollapseInfo;
+  LazyDecimaterT(MeshT& mesh, std::function<bool(const CollapseInfo&)> recheck)
+      : Base(mesh), mesh_(mesh), recheck_(std::move(recheck)) {}
+
+  /// Collapses until no legal collapse is left or at most `max_faces` triangles remain (0: no
+  /// budget); returns the number of collapses.
+  std::size_t decimate(std::size_t max_faces) {
+    if (!this->is_initialized()) return 0;
+    std::size_t faces = mesh_.n_faces(), collapses = 0;
+    stamps_.assign(mesh_.n_halfedges(), 0);
+    for (const auto h : mesh_.halfedges()) consider(h);
+    while (!queue_.empty() && (max_faces == 0 || faces > max_faces)) {
+      const Entry e = queue_.top();
+      queue_.pop();
+      const typename MeshT::HalfedgeHandle h(e.halfedge);
+      // Only a halfedge's latest entry counts (it was judged after the latest change near it).
+      if (e.stamp != stamps_[std::size_t(e.halfedge)]) continue;
+      if (mesh_.status(mesh_.edge_handle(h)).deleted()) continue;
+      CollapseInfo ci(mesh_, h);
+      // Refused now: a later change around it queues it again.
+      if (!this->is_collapse_legal(ci) || !recheck_(ci)) continue;
+      support_.clear();
+      for (const auto v : mesh_.vv_range(ci.v0)) support_.push_back(v);
+      this->preprocess_collapse(ci);
+      faces -= mesh_.is_boundary(ci.v0v1) || mesh_.is_boundary(ci.v1v0) ? 1 : 2;
+      mesh_.collapse(h);
+      ++collapses;
+      if (mesh_.has_face_normals())
+        for (const auto f : mesh_.vf_range(ci.v1)) mesh_.set_normal(f, mesh_.calc_face_normal(f));
+      this->postprocess_collapse(ci);
+      // The collapses from v0's former neighbours (v1 among them) have new priorities.
+      for (const auto v : support_)
+        for (const auto g : mesh_.voh_range(v)) consider(g);
+    }
+    return collapses;
+  }
+
+ private:
+  void consider(typename MeshT::HalfedgeHandle h) {
+    const std::uint32_t stamp = ++stamps_[std::size_t(h.idx())];
+    CollapseInfo ci(mesh_, h);
+    if (!this->is_collapse_legal(ci)) return;
+    const float p = this->collapse_priority(ci);
+    if (p >= 0) queue_.push({p, h.idx(), stamp});
+  }
+  struct Entry {
+    float priority;
+    int halfedge;
+    std::uint32_t stamp;
+    bool operator>(const Entry& o) const { return priority > o.priority; }
+  };
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
+  std::vector<std::uint32_t> stamps_;  // per halfedge: the stamp of its latest entry
+  MeshT& mesh_;
+  std::function<bool(const CollapseInfo&)> recheck_;
+  std::vector<typename MeshT::VertexHandle> support_;
 };
 
 }  // namespace
@@ -114,8 +188,9 @@ DecimateStats decimate(TriMesh& mesh, const DecimateOptions& o) {
   OpenTriMesh om = detail::to_openmesh(mesh, "decimate");
   om.update_face_normals();
   {
-    using Decimater = OpenMesh::Decimater::DecimaterT<OpenTriMesh>;
-    Decimater dec(om);
+    using Decimater = LazyDecimaterT<OpenTriMesh>;
+    FoldGuardT<OpenTriMesh> guard(om);
+    Decimater dec(om, [&](const Decimater::CollapseInfo& ci) { return guard.allows(ci); });
     // Quadrics order the collapses (cheapest first) and choose nothing else: the bound in mm
     // comes from the Hausdorff module, since an area-weighted quadric is not a distance.
     OpenMesh::Decimater::ModQuadricT<OpenTriMesh>::Handle quadric;
@@ -127,8 +202,6 @@ DecimateStats decimate(TriMesh& mesh, const DecimateOptions& o) {
     OpenMesh::Decimater::ModNormalFlippingT<OpenTriMesh>::Handle flipping;
     dec.add(flipping);
     dec.module(flipping).set_max_normal_deviation(o.max_normal_deviation_deg);
-    ModSimpleStarT<OpenTriMesh>::Handle simple_star;
-    dec.add(simple_star);
     OpenMesh::Decimater::ModAspectRatioT<OpenTriMesh>::Handle aspect;
     if (o.max_aspect_ratio > 0) {
       dec.add(aspect);
@@ -137,11 +210,7 @@ DecimateStats decimate(TriMesh& mesh, const DecimateOptions& o) {
     if (!dec.initialize()) {
       throw Error(ErrorCode::Unsupported, "decimate", "decimate: the decimater did not start");
     }
-    if (o.target_triangles > 0) {
-      dec.decimate_to_faces(0, o.target_triangles);
-    } else {
-      dec.decimate();
-    }
+    dec.decimate(o.target_triangles);
   }
   om.garbage_collection();
   mesh = detail::from_openmesh(om);

@@ -48,9 +48,12 @@ struct DecimateStats {
 };
 
 /// Decimates `mesh` in place by half-edge collapses (quadric error order), keeping it closed
-/// and 2-manifold (collapses obey the link condition) and its orientation. The input must be
-/// a 2-manifold mesh; a closed one stays closed. Throws Error(InvalidParameter) naming the
-/// option out of range, or the first triangle that makes the mesh non-manifold.
+/// and 2-manifold (collapses obey the link condition) and its orientation. No collapse makes a
+/// changed triangle cross or fold over the triangles around it (exact test, at the moment of
+/// the collapse), so a mesh free of self-intersections stays so unless two separate sheets
+/// closer than max_error meet. The input must be a 2-manifold mesh; a closed one stays closed.
+/// Throws Error(InvalidParameter) naming the option out of range, or the first triangle that makes
+/// the mesh non-manifold.
 DecimateStats decimate(TriMesh& mesh, const DecimateOptions& options = {});
 
 }  // namespace frep::mesh
