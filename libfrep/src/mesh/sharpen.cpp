@@ -421,7 +421,9 @@ class FeatureProbe {
 
   // The point nearest the mass point of `p` that minimises the squared distances to the planes
   // (p_i, n_i), ignoring directions they barely constrain.
-  static Vec3 qef(const std::vector<Vec3>& p, const std::vector<Vec3>& n) {
+  // `crease`, when given, gets the direction the planes leave free when exactly one is (the
+  // point is on an edge, not a corner), else zero.
+  static Vec3 qef(const std::vector<Vec3>& p, const std::vector<Vec3>& n, Vec3* crease = nullptr) {
     Vec3 mass = Vec3::Zero();
     for (const Vec3& q : p) mass += q;
     mass /= double(p.size());
@@ -434,11 +436,19 @@ class FeatureProbe {
     const Eigen::SelfAdjointEigenSolver<Mat3> es(ata);
     const double top = es.eigenvalues().maxCoeff();
     Vec3 x = mass;
+    int free = 0;
+    Vec3 free_dir = Vec3::Zero();
     for (int i = 0; i < 3; ++i) {
       const double lambda = es.eigenvalues()(i);
       const Vec3 e = es.eigenvectors().col(i);
-      if (lambda > 0.01 * top) x += e * (e.dot(atb) / lambda);
+      if (lambda > 0.01 * top) {
+        x += e * (e.dot(atb) / lambda);
+      } else {
+        ++free;
+        free_dir = e;
+      }
     }
+    if (crease) *crease = free == 1 ? free_dir : Vec3::Zero();
     return x;
   }
 
@@ -464,12 +474,32 @@ bool bends(const std::vector<Vec3>& n, double cos_feature) {
   return false;
 }
 
+// The point of the line x + t d (d may be zero) in `box` nearest to x; x itself when x is in
+// the box or the line misses it.
+Vec3 slide_into(const Box3& box, const Vec3& x, const Vec3& d) {
+  if (box.contains(x)) return x;
+  double lo = -std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-12) {
+      if (x[k] < box.lo[k] || x[k] > box.hi[k]) return x;
+      continue;
+    }
+    double a = (box.lo[k] - x[k]) / d[k], b = (box.hi[k] - x[k]) / d[k];
+    if (a > b) std::swap(a, b);
+    lo = std::max(lo, a);
+    hi = std::min(hi, b);
+  }
+  if (!(lo <= hi)) return x;
+  return x + std::clamp(0.0, lo, hi) * d;
+}
+
 // A cell whose surface bends: its triangles, boundary loop, normals there, and QEF point.
 struct FeatureCell {
   CellKey key = 0;
   std::vector<std::uint32_t> tris, loop;
   std::vector<Vec3> normals;
   Vec3 point;
+  Vec3 crease = Vec3::Zero();  // the crease's direction at the point; zero at a corner
 };
 
 }  // namespace
@@ -550,7 +580,7 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::vector<CellRun>& runs,
           pts.push_back(mesh.vertices[v]);
         }
         if (!ok || !bends(c.normals, cos_feature)) continue;
-        c.point = FeatureProbe::qef(pts, c.normals);
+        c.point = FeatureProbe::qef(pts, c.normals, &c.crease);
         probed[i] = std::move(c);
       }
     };
@@ -664,7 +694,11 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::vector<CellRun>& runs,
   }
   for (const auto& c : probed) {
     if (!c || claimed.count(c->key)) continue;
-    if (try_fan(c->tris, {c->key}, &c->point)) ++stats.fans;
+    // A point that fell in a neighbour (already fanned with another cell) slides along its
+    // crease into the cell: still on the crease, and the fan stays in its cell.
+    const Vec3 point =
+        slide_into(ws.cell_box(c->key).expanded(-2e-3 * options.h), c->point, c->crease);
+    if (try_fan(c->tris, {c->key}, &point)) ++stats.fans;
   }
 
   // Flips: an edge between two fans whose ends lie on different sides of the crease.
