@@ -15,8 +15,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Each test has its own folder (ctest runs tests of this fixture in parallel processes), which
-// also holds the program's captured output, so "nothing written" means only that is there.
+// Each test has its own folder (ctest runs tests of this fixture in parallel processes); the
+// program's captured output goes next to it, so "nothing written" checks see only the output.
 class StepCli : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// decimate(): OpenMesh's decimater with quadric priorities, a Hausdorff bound, a normal-flip
-// guard, our guard against folded stars and an optional aspect-ratio guard; the error is then
-// measured on the result.
+// decimate(): greedy half-edge collapses over OpenMesh's decimation modules (quadric priorities,
+// a Hausdorff bound, a normal-flip guard, an optional aspect-ratio guard) and our fold guard,
+// asked when a collapse is due; the error is then measured on the result.
 #include "frep/mesh/decimate.hpp"
 
 #include <OpenMesh/Tools/Decimater/BaseDecimaterT.hh>
@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <limits>
 #include <queue>
 #include <vector>
 
@@ -57,8 +56,8 @@ class FoldGuardT {
       return c;
     };
     // v0's triangles (but fl and fr) change: v0 -> v1. Each is tested against the others and
-    // against what stays around them: v1's own triangles and the neighbours across their edges
-    // away from v0 (in a manifold mesh only fl and fr hold both v0 and v1).
+    // against what stays around them: v1's own triangles and every triangle at one of their
+    // other corners (in a manifold mesh only fl and fr hold both v0 and v1).
     for (auto f : m.vf_range(ci.v0))
       if (f != ci.fl && f != ci.fr) changed_.push_back(corners(f));
     auto is_new = [&](typename Mesh::FaceHandle f) {
@@ -71,13 +70,11 @@ class FoldGuardT {
     };
     for (auto f : m.vf_range(ci.v1))
       if (is_new(f)) around_.push_back(corners(f));
-    for (std::size_t i = 0, n = changed_.size(); i < n; ++i) {
-      for (auto h : m.fh_range(changed_[i].face)) {
-        if (m.from_vertex_handle(h) == ci.v0 || m.to_vertex_handle(h) == ci.v0) continue;
-        const auto f = m.opposite_face_handle(h);
-        if (is_new(f)) around_.push_back(corners(f));
-      }
-    }
+    for (std::size_t i = 0, n = changed_.size(); i < n; ++i)
+      for (auto v : m.fv_range(changed_[i].face))
+        if (v != ci.v0)
+          for (auto f : m.vf_range(v))
+            if (is_new(f)) around_.push_back(corners(f));
     for (std::size_t i = 0; i < changed_.size(); ++i) {
       const Corners& c = changed_[i];
       for (std::size_t j = i + 1; j < changed_.size(); ++j)
@@ -138,7 +135,8 @@ class LazyDecimaterT : public OpenMesh::Decimater::BaseDecimaterT<MeshT> {
       mesh_.collapse(h);
       ++collapses;
       if (mesh_.has_face_normals())
-        for (const auto f : mesh_.vf_range(ci.v1)) mesh_.set_normal(f, mesh_.calc_face_normal(f));
+        for (const auto f : mesh_.vf_range(ci.v1))
+          if (!mesh_.status(f).deleted()) mesh_.set_normal(f, mesh_.calc_face_normal(f));
       this->postprocess_collapse(ci);
       // The collapses from v0's former neighbours (v1 among them) have new priorities.
       for (const auto v : support_)

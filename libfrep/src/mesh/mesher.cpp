@@ -716,7 +716,10 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   ctx.stop = &stop;
   ctx.margin = 1e-7 * ctx.grid.h;
   ctx.specialize = options.specialize_tapes;
-  ctx.cell_runs = options.sharp_features;
+  // Sharpening keys cells by 21 bits per axis.
+  const bool sharpen =
+      options.sharp_features && std::max({ctx.grid.n[0], ctx.grid.n[1], ctx.grid.n[2]}) < (1 << 21);
+  ctx.cell_runs = sharpen;
   ctx.cos_feature = detail::feature_cosine(options.feature_angle);
   const Grid& g = ctx.grid;
   if (options.threads < 0) {
@@ -850,8 +853,8 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
   if (triangle_count == 0) {
     throw Error(ErrorCode::InvalidParameter, "region",
                 "mesh_shape: no grid point at resolution " + format_number(g.h) +
-                    " lies inside the solid: it is empty, or thinner than the cells everywhere "
-                    "(try a finer resolution)");
+                    " lies inside the solid: it is empty or outside the region, or thinner "
+                    "than the cells everywhere (try a finer resolution)");
   }
   for (; welded < pieces.size(); ++welded) weld_piece(welded);
   report(0.92);
@@ -950,7 +953,7 @@ TriMesh mesh_shape(const model::Shape& shape, const MeshOptions& options) {
     parallel_for(threads, pieces.size(), stop, ctx, merge_piece, tick_from(0));
   }
   for (auto& w : workers) w->output() = Output{};  // the pieces are in the mesh now
-  if (options.sharp_features) {
+  if (sharpen) {
     detail::sharpen_features(mesh, runs, ctx.tape,
                              {.origin = g.origin,
                               .h = g.h,

@@ -396,7 +396,7 @@ class FeatureProbe {
       : grad_(tape), o_(o), tape_(tape.get()) {}
 
   // Probes until the next focus() stay in `box`: they use the tape specialised to it, when
-  // that is shorter enough to pay for the specialisation.
+  // that drops enough of it to pay for the specialisation.
   void focus(const Box3& box) {
     ie_.eval(grad_.tape(), box);
     tape_ = ie_.specialize(local_, 0.8) ? &local_ : &grad_.tape();

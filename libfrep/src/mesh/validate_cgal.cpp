@@ -18,6 +18,7 @@
 #include <functional>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace frep::mesh::detail {
@@ -170,6 +171,29 @@ void mesh_checks(const std::vector<Point>& points, const TriMesh& m, std::size_t
   }
 }
 
+// Neighbours across an edge (most pairs an edit tests) fold over one another only when their
+// third corners lie on one side of the edge, in one plane. Deciding that a fold is exactly flat
+// takes exact arithmetic, so this is conservative instead: a fold closed to within 1e-9 rad
+// counts as one, which no validate() failure escapes. Empty when the triangles are not
+// consistently oriented neighbours, or one is a needle whose height over the edge rounding
+// could swamp: the exact test decides those.
+std::optional<bool> edge_neighbours_fold(const Triangle& s, const TrianglePoints& ps,
+                                         const Triangle& t, const TrianglePoints& pt) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (s[i] != t[(j + 1) % 3] || s[(i + 1) % 3] != t[j]) continue;
+      const Vec3 &u = ps[i], &v = ps[(i + 1) % 3];
+      const Vec3 e = (v - u).normalized();
+      const Vec3 a0 = ps[(i + 2) % 3] - u, b0 = pt[(j + 2) % 3] - u;
+      const Vec3 a = a0 - e * e.dot(a0), b = b0 - e * e.dot(b0);
+      const double la = a.norm(), lb = b.norm();
+      if (la < 1e-6 * a0.norm() || lb < 1e-6 * b0.norm()) return std::nullopt;
+      return a.dot(b) > 0 && a.cross(b).norm() <= 1e-9 * la * lb;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 bool triangles_intersect(const Triangle& s, const TrianglePoints& ps, const Triangle& t,
@@ -179,25 +203,9 @@ bool triangles_intersect(const Triangle& s, const TrianglePoints& ps, const Tria
                                 Point(p[1].x(), p[1].y(), p[1].z()),
                                 Point(p[2].x(), p[2].y(), p[2].z())};
   };
-  // Neighbours across an edge (most pairs an edit tests) fold over one another only when
-  // their third corners lie on one side of the edge, in one plane. Deciding that a fold is
-  // exactly flat takes exact arithmetic, so this is conservative instead: a fold closed to
-  // within 1e-9 rad counts as one, which no validate() failure escapes.
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      if (s[i] != t[(j + 1) % 3] || s[(i + 1) % 3] != t[j]) continue;
-      const Vec3 &u = ps[i], &v = ps[(i + 1) % 3];
-      const Vec3 e = (v - u).normalized();
-      Vec3 a = ps[(i + 2) % 3] - u, b = pt[(j + 2) % 3] - u;
-      a -= e * e.dot(a);
-      b -= e * e.dot(b);
-      const double la = a.norm(), lb = b.norm();
-      if (!(la > 0 && lb > 0)) return true;  // a degenerate triangle
-      return a.dot(b) > 0 && a.cross(b).norm() <= 1e-9 * la * lb;
-    }
-  }
   const std::array<Point, 3> qs = exact(ps), qt = exact(pt);
   if (CGAL::collinear(qs[0], qs[1], qs[2]) || CGAL::collinear(qt[0], qt[1], qt[2])) return true;
+  if (const std::optional<bool> folded = edge_neighbours_fold(s, ps, t, pt)) return *folded;
   return intersect_beyond_shared(s, qs, t, qt);
 }
 
