@@ -1,40 +1,23 @@
 // SPDX-License-Identifier: MIT
 // The `frep` program on .frep models: export with -p overrides, nothing written on a parse
 // error, library parts by name, and `frep parts` (text and JSON) with FREP_PATH.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "frep/mesh/mesh_io.hpp"
 #include "frep/mesh/tri_mesh.hpp"
-
-extern char** environ;
+#include "util/run_program.hpp"
 
 namespace frep {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 const char* kBracket =
     "# An L bracket.\n"
@@ -65,14 +48,8 @@ class ModelSource : public ::testing::Test {
   }
 
   // Runs frep with `args` and FREP_PATH = `frep_path` (no shell), capturing its output.
-  Result frep(const std::vector<std::string>& args, const std::string& frep_path = "") const {
-    const std::string out = path("stdout"), err = path("stderr");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  test::Outcome frep(const std::vector<std::string>& args,
+                     const std::string& frep_path = "") const {
     std::vector<std::string> env_text;
     for (char** e = environ; *e; ++e)
       if (std::string(*e).rfind("FREP_PATH=", 0) != 0 && std::string(*e).rfind("HOME=", 0) != 0 &&
@@ -83,24 +60,7 @@ class ModelSource : public ::testing::Test {
     std::vector<char*> envp;
     for (auto& e : env_text) envp.push_back(e.data());
     envp.push_back(nullptr);
-    std::vector<std::string> argv_text{FREP_EXECUTABLE};
-    argv_text.insert(argv_text.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_text) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    Result r;
-    const int spawned =
-        posix_spawn(&pid, FREP_EXECUTABLE, &actions, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&actions);
-    EXPECT_EQ(spawned, 0);
-    if (spawned != 0) return r;
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_text(out);
-    r.err = read_text(err);
-    return r;
+    return test::run_program(FREP_EXECUTABLE, args, dir_ / "run", envp.data());
   }
 
   fs::path dir_;
@@ -109,8 +69,8 @@ using frep_cli_models = ModelSource;
 
 TEST_F(frep_cli_models, ExportsAFrepFileWithOverrides) {
   write("bracket.frep", kBracket);
-  const Result r = frep({"export", path("bracket.frep"), "-p", "width=30", "--param", "height=2*6",
-                         "-o", path("out/b.stl"), "--resolution", "0.5"});
+  const test::Outcome r = frep({"export", path("bracket.frep"), "-p", "width=30", "--param",
+                                "height=2*6", "-o", path("out/b.stl"), "--resolution", "0.5"});
   ASSERT_EQ(r.code, 0) << r.err;
   const mesh::TriMesh m = mesh::read_mesh(path("out/b.stl"));
   const Box3 b = mesh::bounding_box(m);
@@ -120,14 +80,14 @@ TEST_F(frep_cli_models, ExportsAFrepFileWithOverrides) {
 
 TEST_F(frep_cli_models, NothingIsWrittenWhenTheModelDoesNotParse) {
   write("bad.frep", "param w = 2\nlet a = box(w, w w)\nexport a as \"a\"\n");
-  const Result r = frep({"export", path("bad.frep"), "-o", path("out/a.stl")});
+  const test::Outcome r = frep({"export", path("bad.frep"), "-o", path("out/a.stl")});
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.err, "frep: " + path("bad.frep") +
                        ":2:18: error: expected ',' or ')' after argument 2 of box(...) opened at " +
                        path("bad.frep") +
                        ":2:12, got 'w'\nlet a = box(w, w w)\n                 ^\n");
   EXPECT_EQ(outputs(), 0u);
-  const Result missing = frep({"export", path("nope.frep"), "-o", path("out/a.stl")});
+  const test::Outcome missing = frep({"export", path("nope.frep"), "-o", path("out/a.stl")});
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.err.find("cannot read"), std::string::npos) << missing.err;
   EXPECT_EQ(outputs(), 0u);
@@ -135,27 +95,27 @@ TEST_F(frep_cli_models, NothingIsWrittenWhenTheModelDoesNotParse) {
 
 TEST_F(frep_cli_models, BadOverridesAreUsageErrorsNamingTheValidParameters) {
   write("bracket.frep", kBracket);
-  const Result unknown =
+  const test::Outcome unknown =
       frep({"export", path("bracket.frep"), "-p", "widht=3", "-o", path("out/b.stl")});
   EXPECT_EQ(unknown.code, 2);
   EXPECT_NE(unknown.err.find("has no parameter 'widht' (did you mean 'width'?); valid: width, "
                              "height"),
             std::string::npos)
       << unknown.err;
-  const Result range =
+  const test::Outcome range =
       frep({"export", path("bracket.frep"), "-p", "width=80", "-o", path("out/b.stl")});
   EXPECT_EQ(range.code, 2);
   EXPECT_NE(range.err.find("width = 80 is out of range; valid: [5, 50]"), std::string::npos)
       << range.err;
-  const Result malformed = frep({"export", "rivet", "-p", "r", "-o", path("out/b.stl")});
+  const test::Outcome malformed = frep({"export", "rivet", "-p", "r", "-o", path("out/b.stl")});
   EXPECT_EQ(malformed.code, 2);
   EXPECT_NE(malformed.err.find("valid: name=value"), std::string::npos) << malformed.err;
-  const Result sample = frep({"export", "quadrics", "-p", "r=1", "-o", path("out/b.stl")});
+  const test::Outcome sample = frep({"export", "quadrics", "-p", "r=1", "-o", path("out/b.stl")});
   EXPECT_EQ(sample.code, 2);
   EXPECT_NE(sample.err.find("part quadrics has no parameter 'r'; valid: none"), std::string::npos)
       << sample.err;
   // A catalogue part lists its parameters.
-  const Result part = frep({"export", "rivet", "-p", "r=1", "-o", path("out/b.stl")});
+  const test::Outcome part = frep({"export", "rivet", "-p", "r=1", "-o", path("out/b.stl")});
   EXPECT_EQ(part.code, 2);
   EXPECT_NE(part.err.find("part rivet has no parameter 'r'; valid: head, d, length, smoothing"),
             std::string::npos)
@@ -165,12 +125,12 @@ TEST_F(frep_cli_models, BadOverridesAreUsageErrorsNamingTheValidParameters) {
 
 TEST_F(frep_cli_models, LibraryPartsAreModelsByName) {
   write("lib/bracket.frep", kBracket);
-  const Result r =
+  const test::Outcome r =
       frep({"export", "bracket", "-p", "width=40", "-o", path("out/b.obj"), "--resolution", "0.5"},
            path("lib"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NEAR(mesh::bounding_box(mesh::read_mesh(path("out/b.obj"))).size().x(), 40, 0.3);
-  const Result typo = frep({"export", "brackt", "-o", path("out/c.stl")}, path("lib"));
+  const test::Outcome typo = frep({"export", "brackt", "-o", path("out/c.stl")}, path("lib"));
   EXPECT_EQ(typo.code, 2);
   EXPECT_NE(typo.err.find("unknown model 'brackt'; did you mean 'bracket'?"), std::string::npos)
       << typo.err;
@@ -179,7 +139,7 @@ TEST_F(frep_cli_models, LibraryPartsAreModelsByName) {
 TEST_F(frep_cli_models, PartsListsBuiltInAndUserPartsWithTheirParameters) {
   write("lib/bracket.frep", kBracket);
   write("lib/broken.frep", "export box(1, as \"b\"\n");
-  const Result text = frep({"parts"}, path("lib"));
+  const test::Outcome text = frep({"parts"}, path("lib"));
   ASSERT_EQ(text.code, 0) << text.err;
   EXPECT_NE(text.out.find("  rivet "), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("user parts (library path: " + path("lib")), std::string::npos)
@@ -187,7 +147,7 @@ TEST_F(frep_cli_models, PartsListsBuiltInAndUserPartsWithTheirParameters) {
   EXPECT_NE(text.out.find("width = 20 mm in [5, 50]"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("error: "), std::string::npos) << text.out;
 
-  const Result json = frep({"parts", "--json"}, path("lib"));
+  const test::Outcome json = frep({"parts", "--json"}, path("lib"));
   ASSERT_EQ(json.code, 0) << json.err;
   const nlohmann::json j = nlohmann::json::parse(json.out);
   EXPECT_EQ(j["library_path"][0], path("lib"));
@@ -207,7 +167,7 @@ TEST_F(frep_cli_models, PartsListsBuiltInAndUserPartsWithTheirParameters) {
   EXPECT_EQ(b["params"][0]["doc"], "bracket width");
   EXPECT_TRUE(j["user"][1].contains("error"));
 
-  const Result none = frep({"parts"});
+  const test::Outcome none = frep({"parts"});
   EXPECT_NE(none.out.find("user parts: none found"), std::string::npos) << none.out;
 }
 
