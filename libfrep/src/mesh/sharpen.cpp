@@ -202,12 +202,26 @@ class Workspace {
     return {mesh_.vertices[t[0]], mesh_.vertices[t[1]], mesh_.vertices[t[2]]};
   }
 
+  // Which live triangles a fit is checked against.
+  enum class Against { All, Mesher, Added };
+
   // True when none of `fresh` meets a live triangle other than those in `replaced`.
-  bool fits(const std::vector<Triangle>& fresh, const std::unordered_set<std::uint32_t>& replaced) {
-    for (const Triangle& f : fresh) {
-      const TrianglePoints p = points(f);
+  bool fits(const std::vector<Triangle>& fresh, const std::unordered_set<std::uint32_t>& replaced,
+            Against against = Against::All) const {
+    std::vector<TrianglePoints> corners;
+    for (const Triangle& f : fresh) corners.push_back(points(f));
+    return fits(fresh, corners, replaced, against);
+  }
+  // The same for triangles whose corners are given (an apex not added yet); safe to call from
+  // several threads while nothing is edited. Against::Added leaves out the check of `fresh`
+  // among themselves, which a check against the mesher's triangles did.
+  bool fits(const std::vector<Triangle>& fresh, const std::vector<TrianglePoints>& corners,
+            const std::unordered_set<std::uint32_t>& replaced, Against against) const {
+    for (std::size_t k = 0; k < fresh.size(); ++k) {
+      const Triangle& f = fresh[k];
+      const TrianglePoints& p = corners[k];
       const Box3 box = box_of(p);
-      for (std::uint32_t t : nearby(box)) {
+      for (std::uint32_t t : nearby(box, against)) {
         if (!alive_[t] || replaced.count(t)) continue;
         const Triangle& other = mesh_.triangles[t];
         const TrianglePoints q = points(other);
@@ -219,10 +233,10 @@ class Workspace {
         if (triangles_intersect(f, p, other, q)) return false;
       }
     }
+    if (against == Against::Added) return true;
     for (std::size_t i = 0; i < fresh.size(); ++i)
       for (std::size_t j = i + 1; j < fresh.size(); ++j)
-        if (triangles_intersect(fresh[i], points(fresh[i]), fresh[j], points(fresh[j])))
-          return false;
+        if (triangles_intersect(fresh[i], corners[i], fresh[j], corners[j])) return false;
     return true;
   }
 
@@ -316,19 +330,24 @@ class Workspace {
   // The watched triangles that may meet box `b`: added ones registered in a cell it meets,
   // and the mesher's of every cell whose closed box it meets (a mesher triangle lies in its
   // cell but may touch the faces shared with neighbours, hence the slightly grown box).
-  std::vector<std::uint32_t> nearby(const Box3& b) const {
+  std::vector<std::uint32_t> nearby(const Box3& b, Against against) const {
     std::vector<std::uint32_t> out;
-    for_cells(b, [&](CellKey c) {
-      const std::uint32_t h = grid_.find(c);
-      if (h == kNone) return;
-      for (std::uint32_t i = heads_[h]; i != kNone; i = nodes_[i].next)
-        out.push_back(nodes_[i].triangle);
-    });
-    for_cells(b.expanded(1e-6 * o_.h), [&](CellKey c) {
-      const std::uint32_t r = cell_runs_.find(c);
-      if (r == kNone) return;
-      for (std::uint32_t t = run_ranges_[r].first; t < run_ranges_[r].second; ++t) out.push_back(t);
-    });
+    if (against != Against::Mesher) {
+      for_cells(b, [&](CellKey c) {
+        const std::uint32_t h = grid_.find(c);
+        if (h == kNone) return;
+        for (std::uint32_t i = heads_[h]; i != kNone; i = nodes_[i].next)
+          out.push_back(nodes_[i].triangle);
+      });
+    }
+    if (against != Against::Added) {
+      for_cells(b.expanded(1e-6 * o_.h), [&](CellKey c) {
+        const std::uint32_t r = cell_runs_.find(c);
+        if (r == kNone) return;
+        for (std::uint32_t t = run_ranges_[r].first; t < run_ranges_[r].second; ++t)
+          out.push_back(t);
+      });
+    }
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
@@ -493,6 +512,15 @@ Vec3 slide_into(const Box3& box, const Vec3& x, const Vec3& d) {
   return x + std::clamp(0.0, lo, hi) * d;
 }
 
+// A fan not made yet: the patch it replaces, its apex, the new triangles (apex first) and their
+// corners.
+struct FanPlan {
+  std::vector<std::uint32_t> tris;
+  Vec3 apex;
+  std::vector<Triangle> fresh;
+  std::vector<TrianglePoints> corners;
+};
+
 // A cell whose surface bends: its triangles, boundary loop, normals there, and QEF point.
 struct FeatureCell {
   CellKey key = 0;
@@ -638,16 +666,20 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::vector<CellRun>& runs,
   FeatureProbe probe(tape, options);
   const std::size_t watched_before_fans = ws.watched().size();
   std::unordered_set<CellKey> claimed;
-  auto try_fan = [&](std::vector<std::uint32_t> tris, const std::vector<CellKey>& cells,
-                     const Vec3* given_point) -> bool {
+  // A fan from an apex (not added yet: kNone in `fresh`) to the boundary loop of `tris`, when
+  // the apex is strictly inside one of `cells`, on the surface, and every new triangle faces
+  // the surface's way. Reads only, so threads may plan fans at once.
+  auto plan_fan = [&](FeatureProbe& probe, std::vector<std::uint32_t> tris,
+                      const std::vector<CellKey>& cells,
+                      const Vec3* given_point) -> std::optional<FanPlan> {
     const std::vector<std::uint32_t> loop = disk_boundary(mesh, tris);
-    if (loop.empty()) return false;
+    if (loop.empty()) return std::nullopt;
     std::vector<Vec3> pts, normals;
     for (std::uint32_t v : loop) {
       auto it = normal_at.find(v);
       const auto n =
           it != normal_at.end() ? std::optional<Vec3>(it->second) : probe.normal(mesh.vertices[v]);
-      if (!n) return false;
+      if (!n) return std::nullopt;
       pts.push_back(mesh.vertices[v]);
       normals.push_back(*n);
     }
@@ -659,28 +691,62 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::vector<CellRun>& runs,
       const Box3 b = ws.cell_box(c).expanded(-margin);
       inside = inside || b.contains(x);
     }
-    if (!inside || probe.residual(x) > 0.05 * options.h) return false;
-    const auto apex = std::uint32_t(mesh.vertices.size());
-    std::vector<Triangle> fresh;
+    if (!inside || probe.residual(x) > 0.05 * options.h) return std::nullopt;
+    FanPlan plan{std::move(tris), x, {}, {}};
     for (std::size_t i = 0; i < loop.size(); ++i) {
       const std::size_t j = (i + 1) % loop.size();
-      const Triangle t{apex, loop[i], loop[j]};
-      const Vec3 n = (mesh.vertices[loop[i]] - x).cross(mesh.vertices[loop[j]] - x);
-      if (!(n.norm() > 1e-10 * options.h * options.h)) return false;
-      if (n.dot(normals[i] + normals[j]) <= 0) return false;  // facing the surface's way
-      fresh.push_back(t);
+      const Vec3 n = (pts[i] - x).cross(pts[j] - x);
+      if (!(n.norm() > 1e-10 * options.h * options.h)) return std::nullopt;
+      if (n.dot(normals[i] + normals[j]) <= 0) return std::nullopt;  // facing the surface's way
+      plan.fresh.push_back({kNone, loop[i], loop[j]});
+      plan.corners.push_back({x, pts[i], pts[j]});
     }
-    mesh.vertices.push_back(x);
-    const std::unordered_set<std::uint32_t> replaced(tris.begin(), tris.end());
-    if (!ws.fits(fresh, replaced)) {
-      mesh.vertices.pop_back();
-      return false;
-    }
-    for (std::uint32_t t : tris) ws.kill(t);
-    for (const Triangle& t : fresh) ws.add(t);
+    return plan;
+  };
+  // Adds a planned fan when it fits `against` the live triangles.
+  auto apply_fan = [&](FanPlan& plan, const std::vector<CellKey>& cells,
+                       Workspace::Against against) -> bool {
+    const auto apex = std::uint32_t(mesh.vertices.size());
+    for (Triangle& t : plan.fresh) t[0] = apex;
+    const std::unordered_set<std::uint32_t> replaced(plan.tris.begin(), plan.tris.end());
+    if (!ws.fits(plan.fresh, plan.corners, replaced, against)) return false;
+    mesh.vertices.push_back(plan.apex);
+    for (std::uint32_t t : plan.tris) ws.kill(t);
+    for (const Triangle& t : plan.fresh) ws.add(t);
     for (CellKey c : cells) claimed.insert(c);
     return true;
   };
+  auto try_fan = [&](std::vector<std::uint32_t> tris, const std::vector<CellKey>& cells,
+                     const Vec3* given_point) -> bool {
+    std::optional<FanPlan> plan = plan_fan(probe, std::move(tris), cells, given_point);
+    return plan && apply_fan(*plan, cells, Workspace::Against::All);
+  };
+  // Each cell's own fan (the second pass below), planned and checked against the mesher's
+  // triangles by all threads: the costly part. The serial pass then checks a fan only against
+  // what earlier edits added (those it was checked against and that are gone only free room).
+  std::vector<std::optional<FanPlan>> own_fan(probed.size());
+  {
+    auto work = [&](unsigned th) {
+      FeatureProbe thread_probe(tape, options);
+      for (std::size_t i = th; i < probed.size(); i += threads) {
+        const auto& c = probed[i];
+        if (!c) continue;
+        // A point that fell in a neighbour (fanned with another cell first, or left alone)
+        // slides along its crease into the cell: still on the crease, and the fan stays in its
+        // cell.
+        const Vec3 point =
+            slide_into(ws.cell_box(c->key).expanded(-2e-3 * options.h), c->point, c->crease);
+        std::optional<FanPlan> plan = plan_fan(thread_probe, c->tris, {c->key}, &point);
+        const std::unordered_set<std::uint32_t> replaced(c->tris.begin(), c->tris.end());
+        if (plan && ws.fits(plan->fresh, plan->corners, replaced, Workspace::Against::Mesher))
+          own_fan[i] = std::move(plan);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned th = 1; th < threads; ++th) pool.emplace_back(work, th);
+    work(0);
+    for (auto& t : pool) t.join();
+  }
   for (const auto& c : probed) {
     if (!c || claimed.count(c->key) ||
         ws.cell_box(c->key).expanded(-1e-3 * options.h).contains(c->point))
@@ -692,13 +758,10 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::vector<CellRun>& runs,
     tris.insert(tris.end(), more->begin(), more->end());
     if (try_fan(tris, {c->key, other}, nullptr)) ++stats.fans;
   }
-  for (const auto& c : probed) {
-    if (!c || claimed.count(c->key)) continue;
-    // A point that fell in a neighbour (already fanned with another cell) slides along its
-    // crease into the cell: still on the crease, and the fan stays in its cell.
-    const Vec3 point =
-        slide_into(ws.cell_box(c->key).expanded(-2e-3 * options.h), c->point, c->crease);
-    if (try_fan(c->tris, {c->key}, &point)) ++stats.fans;
+  for (std::size_t i = 0; i < probed.size(); ++i) {
+    const auto& c = probed[i];
+    if (!c || claimed.count(c->key) || !own_fan[i]) continue;
+    if (apply_fan(*own_fan[i], {c->key}, Workspace::Against::Added)) ++stats.fans;
   }
 
   // Flips: an edge between two fans whose ends lie on different sides of the crease.
