@@ -21,7 +21,10 @@ frep_add_test_binary(frep_model_tests
 )
 
 frep_add_test_binary(frep_field_tests
-  field/conformance_test.cpp
+  field/primitives_conformance_test.cpp
+  field/operations_conformance_test.cpp
+  field/evaluators_agree_test.cpp
+  field/tape_test.cpp
   field/interval_eval_test.cpp
   field/specialize_test.cpp
   field/batch_eval_test.cpp
