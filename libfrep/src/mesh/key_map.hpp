@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// KeyMap: the mesher's open-addressing map from 64-bit grid-edge keys to vertex indices.
-// Private to the mesh layer.
+// KeyMap: the mesh layer's open-addressing map from 64-bit keys (grid edges, cells, mesh
+// edges) to 32-bit indices: no node per entry, so millions of lookups stay cheap. Private to
+// the mesh layer.
 #pragma once
 
 #include <cstddef>
@@ -9,8 +10,8 @@
 
 namespace frep::mesh::detail {
 
-// Open-addressing map from 64-bit edge keys to vertex indices. Keys are < 2^63, so the all-ones
-// key marks an empty slot.
+// Open-addressing map from 64-bit keys to indices. The all-ones key marks an empty slot and
+// may not be stored.
 class KeyMap {
  public:
   explicit KeyMap(std::size_t expected = 0) { reset(expected); }
@@ -24,7 +25,22 @@ class KeyMap {
     size_ = 0;
   }
 
+  /// find() of a key not stored.
+  static constexpr std::uint32_t kMissing = ~std::uint32_t(0);
+
+  /// The index stored for `key`, or kMissing.
+  std::uint32_t find(std::uint64_t key) const {
+    for (std::size_t s = slot(key);; s = (s + 1) & mask_) {
+      if (keys_[s] == key) return values_[s];
+      if (keys_[s] == kEmpty) return kMissing;
+    }
+  }
   /// The index stored for `key`, storing `value` first when the key is new.
+  std::uint32_t find_or_insert(std::uint64_t key, std::uint32_t value) {
+    bool inserted = false;
+    return find_or_insert(key, value, inserted);
+  }
+  /// The same, saying whether the key was new.
   std::uint32_t find_or_insert(std::uint64_t key, std::uint32_t value, bool& inserted) {
     if (2 * (size_ + 1) > keys_.size()) grow();
     std::size_t s = slot(key);
@@ -41,6 +57,7 @@ class KeyMap {
     inserted = true;
     return value;
   }
+  std::size_t size() const { return size_; }
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);

@@ -30,6 +30,7 @@
 #include "frep/field/gradient_eval.hpp"
 #include "frep/field/interval_eval.hpp"
 #include "huge_pages.hpp"
+#include "key_map.hpp"
 #include "triangle_intersection.hpp"
 
 namespace frep::mesh::detail {
@@ -52,68 +53,8 @@ std::array<std::int64_t, 3> unpack(CellKey key) {
           std::int64_t(key >> 42 & kAxisMask)};
 }
 
-constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+constexpr std::uint32_t kNone = KeyMap::kMissing;
 
-// Open-addressing map from 64-bit keys (never all ones) to indices: no node per entry, so
-// millions of lookups stay cheap.
-class FlatMap {
- public:
-  explicit FlatMap(std::size_t expected = 0) {
-    std::size_t cap = 64;
-    while (cap < 2 * expected) cap *= 2;
-    keys_.assign(cap, kEmpty);
-    values_.assign(cap, 0);
-    mask_ = cap - 1;
-  }
-  /// The value stored for `key`, or kNone.
-  std::uint32_t find(std::uint64_t key) const {
-    for (std::size_t s = slot(key);; s = (s + 1) & mask_) {
-      if (keys_[s] == key) return values_[s];
-      if (keys_[s] == kEmpty) return kNone;
-    }
-  }
-  /// The value stored for `key`, storing `value` first when the key is new.
-  std::uint32_t find_or_insert(std::uint64_t key, std::uint32_t value) {
-    if (2 * (size_ + 1) > keys_.size()) grow();
-    std::size_t s = slot(key);
-    for (; keys_[s] != kEmpty; s = (s + 1) & mask_)
-      if (keys_[s] == key) return values_[s];
-    keys_[s] = key;
-    values_[s] = value;
-    ++size_;
-    return value;
-  }
-  std::size_t size() const { return size_; }
-
- private:
-  static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
-  std::size_t slot(std::uint64_t k) const {
-    // Neighbouring cells and edges must not land in neighbouring slots: mix the bits.
-    k ^= k >> 31;
-    k *= 0x7fb5d329728ea185ULL;
-    k ^= k >> 27;
-    k *= 0x81dadef4bc2dd44dULL;
-    k ^= k >> 33;
-    return std::size_t(k) & mask_;
-  }
-  void grow() {
-    std::vector<std::uint64_t> keys = std::move(keys_);
-    std::vector<std::uint32_t> values = std::move(values_);
-    keys_.assign(2 * keys.size(), kEmpty);
-    values_.assign(2 * keys.size(), 0);
-    mask_ = keys_.size() - 1;
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      if (keys[i] == kEmpty) continue;
-      std::size_t s = slot(keys[i]);
-      while (keys_[s] != kEmpty) s = (s + 1) & mask_;
-      keys_[s] = keys[i];
-      values_[s] = values[i];
-    }
-  }
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::uint32_t> values_;
-  std::size_t mask_ = 0, size_ = 0;
-};
 
 // A set of cells, as bits in blocks of 8 x 8 x 8 cells: the mesher's runs come leaf by leaf,
 // so a scan of them in order mostly stays in one block, and a lookup is a bit test.
@@ -155,7 +96,7 @@ class CellSet {
     const auto q = unpack(c);
     return unsigned(q[0] & 7) | unsigned(q[1] & 7) << 3 | unsigned(q[2] & 7) << 6;
   }
-  FlatMap blocks_;
+  KeyMap blocks_;
   std::vector<std::array<std::uint64_t, 8>> bits_;
 };
 
@@ -171,8 +112,8 @@ class Workspace {
   // The maps grow as needed; sizing them close spares page faults on fresh memory.
   void start(std::size_t expected_runs, std::size_t expected_added_cells) {
     alive_.assign(mesh_.triangles.size(), true);
-    grid_ = FlatMap(expected_added_cells);
-    cell_runs_ = FlatMap(expected_runs);
+    grid_ = KeyMap(expected_added_cells);
+    cell_runs_ = KeyMap(expected_runs);
   }
   // Watches the mesher's triangles [first, end) of `cell` (each cell has one run).
   void watch_run(CellKey cell, std::uint32_t first, std::uint32_t end) {
@@ -360,7 +301,7 @@ class Workspace {
   };
   std::vector<bool> alive_;
   std::vector<std::uint32_t> watched_, killed_;
-  FlatMap grid_, cell_runs_;
+  KeyMap grid_, cell_runs_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> run_ranges_;
   std::vector<std::uint32_t> heads_;
   std::vector<Node> nodes_;
@@ -574,7 +515,7 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::vector<CellRun>& runs,
   auto end_of = [&](std::size_t r) {
     return r + 1 < runs.size() ? runs[r + 1].first : std::uint32_t(n);
   };
-  FlatMap bending(keys.size());
+  KeyMap bending(keys.size());
   for (std::uint32_t i = 0; i < keys.size(); ++i) bending.find_or_insert(keys[i], i);
   std::vector<std::vector<std::uint32_t>> bending_tris(keys.size());
   for (std::size_t r = 0; r < runs.size(); ++r) {
@@ -626,7 +567,7 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::vector<CellRun>& runs,
   // Every edit stays within the cells of feature cells and of their QEF points (merge targets);
   // their one-cell neighbourhood holds every triangle an edit's checks must see.
   CellSet active(feature_cells);
-  FlatMap targets(feature_cells);  // merge targets that are not bending cells
+  KeyMap targets(feature_cells);  // merge targets that are not bending cells
   std::vector<std::vector<std::uint32_t>> target_tris;
   for (const auto& c : probed) {
     if (!c) continue;
@@ -772,7 +713,7 @@ SharpenStats sharpen_features(TriMesh& mesh, const std::vector<CellRun>& runs,
   // triangle (kNone once the edge is gone).
   const std::size_t first_added = watched_before_fans;
   const std::size_t added = ws.watched().size() - first_added;
-  FlatMap edge_slot(3 * added);
+  KeyMap edge_slot(3 * added);
   std::vector<std::uint32_t> owner;
   owner.reserve(3 * added + 64);
   auto set_edge = [&](std::uint32_t a, std::uint32_t b, std::uint32_t t) {
