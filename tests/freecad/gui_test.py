@@ -10,27 +10,7 @@ import os
 import time
 import traceback
 
-RESULT = os.environ.get("FREP_TEST_RESULT", "/tmp/frep_gui_result.json")
-TMP = os.environ.get("FREP_TEST_TMP", "/tmp")
-state = {"ok": False, "checks": 0, "failures": [], "log": []}
-
-
-def check(cond, what):
-    state["checks"] += 1
-    if not cond:
-        state["failures"].append(what)
-    return cond
-
-
-def log(line):
-    state["log"].append(line)
-    progress(line)
-
-
-def progress(line):
-    """Appends a line to $FREP_TEST_RESULT.progress at once, so a hang shows where it was."""
-    with open(RESULT + ".progress", "a") as f:
-        f.write("%.1f %s\n" % (time.time(), line))
+from harness import RESULT, TMP, check, log, progress, state
 
 
 def process_events(seconds=0.2):

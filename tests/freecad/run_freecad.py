@@ -35,6 +35,9 @@ def main():
     env["XDG_DATA_HOME"] = os.path.join(home, ".local", "share")
     env["XDG_CONFIG_HOME"] = os.path.join(home, ".config")
     env["PYTHONDONTWRITEBYTECODE"] = "1"
+    # The scripts share harness.py, next to them.
+    env["PYTHONPATH"] = os.pathsep.join(
+        p for p in (os.path.dirname(args.script), env.get("PYTHONPATH", "")) if p)
     env.pop("FREECAD_USER_HOME", None)
     result_path = os.path.join(home, "result.json")
     env["FREP_TEST_RESULT"] = result_path
