@@ -55,7 +55,6 @@ std::array<std::int64_t, 3> unpack(CellKey key) {
 
 constexpr std::uint32_t kNone = KeyMap::kMissing;
 
-
 // A set of cells, as bits in blocks of 8 x 8 x 8 cells: the mesher's runs come leaf by leaf,
 // so a scan of them in order mostly stays in one block, and a lookup is a bit test.
 class CellSet {
