@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -31,24 +30,9 @@ namespace fs = std::filesystem;
 using frep::test::Outcome;
 using frep::test::slurp;
 
-class PartsCli : public ::testing::Test {
+class PartsCli : public test::ProgramTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("frep_parts_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  // Runs frep with `args` (no shell), stdout and stderr captured through files.
-  Outcome frep(const std::vector<std::string>& args) const {
-    return frep::test::run_program(FREP_EXECUTABLE, args, dir_);
-  }
-
-  fs::path dir_;
+  PartsCli() : ProgramTest("frep_parts_cli") {}
 };
 
 TEST_F(PartsCli, ExportBallBearingTo3mfKeepsEveryBodyApart) {

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -19,8 +18,6 @@
 #include "util/meshes.hpp"
 #include "util/run_program.hpp"
 
-extern char** environ;
-
 namespace frep {
 namespace {
 
@@ -29,26 +26,9 @@ namespace fs = std::filesystem;
 using frep::test::Outcome;
 using frep::test::slurp;
 
-class frep_render : public ::testing::Test {
+class frep_render : public test::ProgramTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("frep_render_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  // Runs frep with `args`; stdout and stderr go to files outside the test folder.
-  Outcome frep(const std::vector<std::string>& args) const {
-    return frep::test::run_program(FREP_EXECUTABLE, args, dir_);
-  }
-
-  bool folder_empty() const { return fs::is_empty(dir_); }
-
-  fs::path dir_;
+  frep_render() : ProgramTest("frep_render") {}
 };
 
 // A one-line message: "frep: ...\n" and nothing else.

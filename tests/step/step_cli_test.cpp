@@ -2,7 +2,6 @@
 // `frep export ... -o x.step`: the real program writes a STEP file, says which bodies are
 // mesh-based, and refuses bad input with one line and no file.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -15,37 +14,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Each test has its own folder (ctest runs tests of this fixture in parallel processes); the
-// program's captured output goes next to it, so "nothing written" checks see only the output.
-class StepCli : public ::testing::Test {
+class StepCli : public frep::test::ProgramTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("frep_step_cli_" + std::string(info->name()) + "_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    fs::remove_all(dir_);
-    fs::remove_all(dir_.string() + "_scratch");
-  }
-  frep::test::Outcome run_frep(const std::vector<std::string>& args) {
-    return frep::test::run_program(FREP_EXECUTABLE, args, scratch_dir() / "run");
-  }
-  // Outside dir_, so that the emptiness checks see only what the program wrote.
-  fs::path scratch_dir() {
-    const fs::path d = dir_.string() + "_scratch";
-    fs::create_directories(d);
-    return d;
-  }
-  fs::path dir_;
+  StepCli() : ProgramTest("frep_step_cli") {}
 };
 
 TEST_F(StepCli, ExportsAnExactBearing) {
   const fs::path p = dir_ / "bearing.stp";
   const frep::test::Outcome r =
-      run_frep({"export", "ball_bearing", "-o", p.string(), "--step-schema", "ap242"});
+      frep({"export", "ball_bearing", "-o", p.string(), "--step-schema", "ap242"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("ap242"), std::string::npos) << r.out;
   EXPECT_EQ(r.err.find("mesh-based"), std::string::npos) << r.err;
@@ -63,7 +40,7 @@ TEST_F(StepCli, ExportsAnExactBearing) {
 
 TEST_F(StepCli, SaysWhichBodiesAreMeshBased) {
   const fs::path p = dir_ / "handle.step";
-  const frep::test::Outcome r = run_frep({"export", "handle", "-o", p.string()});
+  const frep::test::Outcome r = frep({"export", "handle", "-o", p.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("is mesh-based (implicit)"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("1 mesh-based"), std::string::npos) << r.out;
@@ -75,7 +52,7 @@ TEST_F(StepCli, SaysWhichBodiesAreMeshBased) {
 TEST_F(StepCli, ExactModeRefusesAFormula) {
   const fs::path p = dir_ / "handle.step";
   const frep::test::Outcome r =
-      run_frep({"export", "handle", "-o", p.string(), "--step-mode", "exact"});
+      frep({"export", "handle", "-o", p.string(), "--step-mode", "exact"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("'implicit' has no exact lowering"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -85,26 +62,26 @@ TEST_F(StepCli, ExactModeRefusesAFormula) {
 TEST_F(StepCli, RefusesAMeshOverTheBudget) {
   const fs::path p = dir_ / "cork.step";
   const frep::test::Outcome r =
-      run_frep({"export", "corkscrew", "-o", p.string(), "--face-budget", "100"});
+      frep({"export", "corkscrew", "-o", p.string(), "--face-budget", "100"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("face budget of 100"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--face-budget"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(p));
-  EXPECT_TRUE(fs::is_empty(dir_));
+  EXPECT_TRUE(folder_empty());
 }
 
 TEST_F(StepCli, BadOptionValuesAreUsageErrors) {
   const fs::path p = dir_ / "x.step";
-  frep::test::Outcome r = run_frep({"export", "rivet", "-o", p.string(), "--step-schema", "ap203"});
+  frep::test::Outcome r = frep({"export", "rivet", "-o", p.string(), "--step-schema", "ap203"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("valid: ap214, ap242"), std::string::npos) << r.err;
-  r = run_frep({"export", "rivet", "-o", p.string(), "--face-budget", "0"});
+  r = frep({"export", "rivet", "-o", p.string(), "--face-budget", "0"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--face-budget = 0"), std::string::npos) << r.err;
-  r = run_frep({"export", "rivet", "-o", p.string(), "--step-mode", "fast"});
+  r = frep({"export", "rivet", "-o", p.string(), "--step-mode", "fast"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("valid: exact, mesh, auto"), std::string::npos) << r.err;
-  EXPECT_TRUE(fs::is_empty(dir_));
+  EXPECT_TRUE(folder_empty());
 }
 
 }  // namespace

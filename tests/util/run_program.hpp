@@ -65,4 +65,35 @@ inline Outcome run_program(const std::string& program, const std::vector<std::st
   return r;
 }
 
+/// A fixture for tests that run the frep program: a fresh folder per test, named by `prefix`,
+/// the process and the test (ctest runs tests in parallel processes), removed afterwards.
+/// frep() captures the program's output next to the folder, so the folder holds only what the
+/// program wrote.
+class ProgramTest : public ::testing::Test {
+ protected:
+  explicit ProgramTest(std::string prefix) : prefix_(std::move(prefix)) {}
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           (prefix_ + "_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  /// Nothing written: the test's folder is still empty.
+  bool folder_empty() const { return std::filesystem::is_empty(dir_); }
+#ifdef FREP_EXECUTABLE
+  /// Runs frep with `args` (no shell).
+  Outcome frep(const std::vector<std::string>& args) const {
+    return run_program(FREP_EXECUTABLE, args, dir_);
+  }
+#endif
+
+  std::filesystem::path dir_;
+
+ private:
+  std::string prefix_;
+};
+
 }  // namespace frep::test
