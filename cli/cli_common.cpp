@@ -9,6 +9,44 @@
 
 namespace frep::cli {
 
+bool ExportArguments::take(Args& args) {
+  std::string v;
+  if (args.option("--output", v, "-o")) {
+    output = v;
+  } else if (args.option("--param", v, "-p")) {
+    overrides.push_back(v);
+  } else if (args.option("--resolution", v)) {
+    resolution = parse_resolution(v);
+  } else if (args.option("--threads", v)) {
+    threads = parse_threads(v);
+  } else if (args.peek() == "--progress") {
+    progress = true;
+    args.next();
+  } else if (args.peek().size() > 1 && args.peek()[0] == '-') {
+    return false;
+  } else if (!model) {
+    model = args.next();
+  } else {
+    throw UsageError{"export takes one model, got '" + *model + "' and '" + args.peek() + "'"};
+  }
+  return true;
+}
+
+void ExportArguments::require_model_and_output() const {
+  if (!model) throw UsageError{"export needs a model; see 'frep export --help'"};
+  if (!output) throw UsageError{"export needs an output file: -o <file>; see 'frep export --help'"};
+}
+
+std::optional<std::string> export_output(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if ((a == "-o" || a == "--output") && i + 1 < argc) return std::string(argv[i + 1]);
+    for (std::string_view opt : {"-o=", "--output="})
+      if (a.starts_with(opt)) return std::string(a.substr(opt.size()));
+  }
+  return std::nullopt;
+}
+
 double parse_resolution(const std::string& text) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);

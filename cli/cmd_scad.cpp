@@ -38,27 +38,16 @@ constexpr const char* kScadHelp =
     "  --threads N          meshing threads, >= 1 (default: every core)\n"
     "  -h, --help           show this help\n";
 
-bool ends_with_scad(std::string path) {
+}  // namespace
+
+bool is_scad_path(std::string path) {
   std::transform(path.begin(), path.end(), path.begin(),
                  [](unsigned char c) { return char(std::tolower(c)); });
   return path.size() > 5 && path.ends_with(".scad");
 }
 
-}  // namespace
-
-bool is_scad_export(int argc, char** argv) {
-  for (int i = 2; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if ((a == "-o" || a == "--output") && i + 1 < argc) return ends_with_scad(argv[i + 1]);
-    for (std::string_view opt : {"-o=", "--output="})
-      if (a.starts_with(opt)) return ends_with_scad(std::string(a.substr(opt.size())));
-  }
-  return false;
-}
-
 int run_export_scad(Args& args) {
-  std::optional<std::string> model, output;
-  std::vector<std::string> overrides;
+  ExportArguments common;  // --progress is accepted as for mesh output; the meshes are small
   openscad::ScadOptions options;
   while (!args.done()) {
     std::string v;
@@ -66,14 +55,8 @@ int run_export_scad(Args& args) {
       std::fputs(kScadHelp, stdout);
       return 0;
     }
-    if (args.option("--output", v, "-o")) {
-      output = v;
-    } else if (args.option("--param", v, "-p")) {
-      overrides.push_back(v);
-    } else if (args.option("--resolution", v)) {
-      options.resolution = parse_resolution(v);
-    } else if (args.option("--threads", v)) {
-      options.threads = parse_threads(v);
+    if (common.take(args)) {
+      continue;
     } else if (args.option("--scad-mode", v)) {
       try {
         options.mode = openscad::parse_mode(v);
@@ -83,33 +66,31 @@ int run_export_scad(Args& args) {
     } else if (args.peek() == "--scad-top-level") {
       options.top_level_call = true;
       args.next();
-    } else if (args.peek() == "--progress") {
-      args.next();  // accepted as for mesh output; the meshes here are small
-    } else if (args.peek().size() > 1 && args.peek()[0] == '-') {
-      unknown_option("export", args.peek());
-    } else if (!model) {
-      model = args.next();
     } else {
-      throw UsageError{"export takes one model, got '" + *model + "' and '" + args.peek() + "'"};
+      unknown_option("export", args.peek());
     }
   }
-  if (!model) throw UsageError{"export needs a model; see 'frep export --help'"};
-  if (!output) throw UsageError{"export needs an output file: -o <file>; see 'frep export --help'"};
-  const exchange::FrepFile file = resolve_model(*model, overrides);
-  const std::filesystem::path parent = std::filesystem::absolute(*output).parent_path();
+  common.require_model_and_output();
+  const std::string& model = *common.model;
+  const std::string& output = *common.output;
+  const std::vector<std::string>& overrides = common.overrides;
+  options.resolution = common.resolution;
+  options.threads = common.threads;
+  const exchange::FrepFile file = resolve_model(model, overrides);
+  const std::filesystem::path parent = std::filesystem::absolute(output).parent_path();
   if (!std::filesystem::is_directory(parent))
-    throw Error(ErrorCode::Io, *output,
-                "cannot write '" + *output + "': no folder '" + parent.string() + "'");
+    throw Error(ErrorCode::Io, output,
+                "cannot write '" + output + "': no folder '" + parent.string() + "'");
 
   const auto start = std::chrono::steady_clock::now();
-  options.generator = "frep export " + *model;
+  options.generator = "frep export " + model;
   for (const auto& o : overrides) options.generator += " -p " + o;
   if (options.mode != openscad::ScadMode::Auto)
     options.generator += " --scad-mode " + std::string(openscad::mode_name(options.mode));
   if (options.resolution > 0) options.generator += " --resolution " + format_g(options.resolution);
   if (options.top_level_call) options.generator += " --scad-top-level";
   openscad::ScadReport report;
-  openscad::write_scad_file(*output, openscad::from_frep_file(file), options, &report);
+  openscad::write_scad_file(output, openscad::from_frep_file(file), options, &report);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::string bodies;
@@ -120,7 +101,7 @@ int run_export_scad(Args& args) {
       bodies += ", " + std::to_string(b.meshes) + (b.meshes == 1 ? " polyhedron" : " polyhedra") +
                 " of " + std::to_string(b.triangles) + " triangles";
   }
-  std::printf("wrote %s: %s, %.2f s\n", output->c_str(), bodies.c_str(), seconds);
+  std::printf("wrote %s: %s, %.2f s\n", output.c_str(), bodies.c_str(), seconds);
   return 0;
 }
 

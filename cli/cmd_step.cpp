@@ -60,18 +60,8 @@ bool is_step_path(const std::string& path) {
   return lower.ends_with(".step") || lower.ends_with(".stp");
 }
 
-bool wants_step_export(int argc, char** argv) {
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if ((a == "-o" || a == "--output") && i + 1 < argc) return is_step_path(argv[i + 1]);
-    if (a.starts_with("--output=")) return is_step_path(a.substr(9));
-  }
-  return false;
-}
-
 int run_export_step(Args& args) {
-  std::optional<std::string> model, output;
-  std::vector<std::string> overrides;
+  ExportArguments common;
   exchange::StepOptions options;
   while (!args.done()) {
     std::string v;
@@ -80,37 +70,29 @@ int run_export_step(Args& args) {
       return 0;
     }
     try {
-      if (args.option("--output", v, "-o")) {
-        output = v;
-      } else if (args.option("--param", v, "-p")) {
-        overrides.push_back(v);
+      if (common.take(args)) {
+        continue;
       } else if (args.option("--step-schema", v)) {
         options.schema = exchange::parse_step_schema(v);
       } else if (args.option("--step-mode", v)) {
         options.brep.mode = exchange::parse_brep_mode(v);
       } else if (args.option("--face-budget", v)) {
         options.brep.face_budget = parse_face_budget(v);
-      } else if (args.option("--resolution", v)) {
-        options.brep.mesh_resolution = parse_resolution(v);
-      } else if (args.option("--threads", v)) {
-        options.brep.threads = parse_threads(v);
-      } else if (args.peek().size() > 1 && args.peek()[0] == '-') {
-        unknown_option("export", args.peek());
-      } else if (!model) {
-        model = args.next();
       } else {
-        throw UsageError{"export takes one model, got '" + *model + "' and '" + args.peek() + "'"};
+        unknown_option("export", args.peek());
       }
     } catch (const frep::Error& e) {
       throw UsageError{e.what()};
     }
   }
-  if (!model) throw UsageError{"export needs a model; see 'frep export --help'"};
-  if (!output) throw UsageError{"export needs an output file: -o <file>; see 'frep export --help'"};
-  const exchange::FrepFile file = resolve_model(*model, overrides);
+  common.require_model_and_output();
+  const std::string& output = *common.output;
+  options.brep.mesh_resolution = common.resolution;
+  options.brep.threads = common.threads;
+  const exchange::FrepFile file = resolve_model(*common.model, common.overrides);
   options.brep.cancel = &g_cancel;
   options.brep.note = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-  const exchange::StepReport r = exchange::write_step(*output, file.bodies, options);
+  const exchange::StepReport r = exchange::write_step(output, file.bodies, options);
   std::size_t exact = 0, faces = 0;
   for (const auto& b : r.bodies) {
     exact += b.exact ? 1 : 0;
@@ -118,7 +100,7 @@ int run_export_step(Args& args) {
   }
   std::printf(
       "wrote %s: %s, %zu bodies (%zu exact, %zu mesh-based), %zu faces, %zu bytes, %.2f s\n",
-      output->c_str(), std::string(exchange::to_string(options.schema)).c_str(), r.bodies.size(),
+      output.c_str(), std::string(exchange::to_string(options.schema)).c_str(), r.bodies.size(),
       exact, r.bodies.size() - exact, faces, r.bytes, r.seconds);
   return 0;
 }

@@ -69,6 +69,24 @@ inline bool is_help(const std::string& a) {
                    " --help'"};
 }
 
+/// What every form of `frep export` (mesh, .scad, .step) takes: the model, -o/--output,
+/// -p/--param (repeatable), --resolution, --threads and --progress.
+struct ExportArguments {
+  std::optional<std::string> model, output;
+  std::vector<std::string> overrides;
+  double resolution = 0;  ///< 0: the form's default
+  int threads = 0;        ///< 0: every core
+  bool progress = false;
+  /// Consumes the current argument when it is one of the above (or the model); false for any
+  /// other option, which the caller handles or refuses.
+  bool take(Args& args);
+  /// Throws UsageError when the model or the output is missing.
+  void require_model_and_output() const;
+};
+/// The output file an export command line (argv[2..]) names with -o/--output, if any: picks
+/// the export form before the arguments are parsed.
+std::optional<std::string> export_output(int argc, char** argv);
+
 /// --resolution: a length in mm > 0, else UsageError.
 double parse_resolution(const std::string& text);
 /// --threads: an integer from 1 to 1024, else UsageError.
@@ -120,12 +138,10 @@ int run_contact(Args& args);
 
 /// True when `path` ends in .step or .stp (any case).
 bool is_step_path(const std::string& path);
-/// True when an export command line (argv[2..]) names a .step/.stp output (cmd_step.cpp).
-bool wants_step_export(int argc, char** argv);
 /// `frep export ... -o FILE.step`: the STEP writer and its options (cmd_step.cpp).
 int run_export_step(Args& args);
-/// True when an `export` command line writes a .scad file (its -o/--output ends in .scad).
-bool is_scad_export(int argc, char** argv);
+/// True when `path` ends in .scad (any case).
+bool is_scad_path(std::string path);
 /// `frep export <model> -o FILE.scad`: the OpenSCAD writer (cmd_scad.cpp).
 int run_export_scad(Args& args);
 /// `frep render`: a shaded PNG preview of a model or mesh file (cmd_render.cpp).

@@ -80,65 +80,45 @@ extern "C" void on_interrupt(int) {
 }
 
 int run_export(Args& args) {
-  std::optional<std::string> model, output;
-  double resolution = 0;
-  int threads = 0;
-  bool progress_flag = false;
-  std::vector<std::string> overrides;
+  ExportArguments common;
   while (!args.done()) {
-    std::string v;
     if (is_help(args.peek())) {
       std::fputs(kExportHelp, stdout);
       return 0;
     }
-    if (args.option("--output", v, "-o")) {
-      output = v;
-    } else if (args.option("--param", v, "-p")) {
-      overrides.push_back(v);
-    } else if (args.option("--resolution", v)) {
-      resolution = parse_resolution(v);
-    } else if (args.option("--threads", v)) {
-      threads = parse_threads(v);
-    } else if (args.peek() == "--progress") {
-      progress_flag = true;
-      args.next();
-    } else if (args.peek().size() > 1 && args.peek()[0] == '-') {
-      unknown_option("export", args.peek());
-    } else if (!model) {
-      model = args.next();
-    } else {
-      throw UsageError{"export takes one model, got '" + *model + "' and '" + args.peek() + "'"};
-    }
+    if (!common.take(args)) unknown_option("export", args.peek());
   }
-  if (!model) throw UsageError{"export needs a model; see 'frep export --help'"};
-  if (!output) throw UsageError{"export needs an output file: -o <file>; see 'frep export --help'"};
+  common.require_model_and_output();
+  const std::string& model = *common.model;
+  const std::string& output = *common.output;
+  const std::vector<std::string>& overrides = common.overrides;
   // Resolved (and parsed) first: a model that does not parse writes nothing.
-  const LoadedModel loaded = load_model(*model, overrides);
+  const LoadedModel loaded = load_model(model, overrides);
   frep::mesh::MeshFormat format;
   try {
-    format = frep::mesh::format_from_path(*output);
+    format = frep::mesh::format_from_path(output);
   } catch (const frep::Error& e) {
     throw UsageError{e.what()};
   }
   // Fail before the long part when the file cannot be written there anyway.
-  const std::filesystem::path parent = std::filesystem::absolute(*output).parent_path();
+  const std::filesystem::path parent = std::filesystem::absolute(output).parent_path();
   if (!std::filesystem::is_directory(parent)) {
-    throw frep::Error(frep::ErrorCode::Io, *output,
-                      "cannot write '" + *output + "': no folder '" + parent.string() + "'");
+    throw frep::Error(frep::ErrorCode::Io, output,
+                      "cannot write '" + output + "': no folder '" + parent.string() + "'");
   }
 
   const auto start = std::chrono::steady_clock::now();
   const frep::Shape& shape = loaded.shape;
-  Progress progress(progress_flag || ::isatty(STDERR_FILENO), ::isatty(STDERR_FILENO));
+  Progress progress(common.progress || ::isatty(STDERR_FILENO), ::isatty(STDERR_FILENO));
   frep::mesh::MeshOptions options;
-  options.resolution = resolution;
-  options.threads = threads;
+  options.resolution = common.resolution;
+  options.threads = common.threads;
   options.cancel = &g_cancel;
   options.progress = [&](double f) { progress(f); };
   if (format == frep::mesh::MeshFormat::ThreeMf) {
     // 3MF keeps a part's bodies (a bearing's races and balls) as separate coloured objects,
     // each meshed at the whole model's cell size.
-    const frep::exchange::FrepFile file = resolve_model(*model, overrides);
+    const frep::exchange::FrepFile file = resolve_model(model, overrides);
     if (file.bodies.size() > 1) {
       frep::mesh::MeshOptions each = options;
       each.progress = {};
@@ -155,8 +135,8 @@ int run_export(Args& args) {
         }
         objects.push_back(std::move(o));
       }
-      frep::mesh::write_mesh(*output, objects, format);
-      std::printf("wrote %s: %zu bodies, %.2f s\n", output->c_str(), objects.size(),
+      frep::mesh::write_mesh(output, objects, format);
+      std::printf("wrote %s: %zu bodies, %.2f s\n", output.c_str(), objects.size(),
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       return 0;
     }
@@ -169,10 +149,10 @@ int run_export(Args& args) {
     throw;
   }
   progress.finish();
-  frep::mesh::write_mesh(*output, mesh, format);
+  frep::mesh::write_mesh(output, mesh, format);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("wrote %s: %zu triangles, volume %s mm3, bbox %s, %.2f s\n", output->c_str(),
+  std::printf("wrote %s: %zu triangles, volume %s mm3, bbox %s, %.2f s\n", output.c_str(),
               mesh.triangles.size(), format_g(frep::mesh::signed_volume(mesh)).c_str(),
               box_text(frep::mesh::bounding_box(mesh)).c_str(), seconds);
   return 0;
@@ -218,10 +198,12 @@ int main(int argc, char** argv) {
       return 0;
     }
 #ifdef FREP_WITH_OPENSCAD
-    if (command == "export" && is_scad_export(argc, argv)) return run_export_scad(args);
+    if (command == "export" && is_scad_path(export_output(argc, argv).value_or("")))
+      return run_export_scad(args);
 #endif
 #ifdef FREP_WITH_STEP
-    if (command == "export" && wants_step_export(argc, argv)) return run_export_step(args);
+    if (command == "export" && is_step_path(export_output(argc, argv).value_or("")))
+      return run_export_step(args);
 #endif
     if (command == "export") return run_export(args);
     if (command == "samples") return run_samples(args);
