@@ -4,12 +4,10 @@ part feature builds a valid shape whose volume and box agree with libfrep's own 
 changes, spreadsheet expressions, save and reopen, bad parameters, formulas, booleans, export.
 Writes {"ok", "checks", "failures", "log"} to $FREP_TEST_RESULT."""
 
-import json
 import os
 import time
-import traceback
 
-from harness import RESULT, TMP, check, log, progress, state
+from harness import TMP, check, log, progress, record
 
 
 # Parts whose exact BRep costs over 10 s today (herringbone gear: 16 s, its mesh 6 s). The hex
@@ -303,12 +301,4 @@ def run():
     log("total %.1f s" % (time.time() - t0))
 
 
-try:
-    run()
-    state["ok"] = not state["failures"]
-except Exception:
-    state["failures"].append("exception:\n" + traceback.format_exc())
-with open(RESULT, "w") as f:
-    json.dump(state, f, indent=1)
-print("frep features test: %d checks, %d failures" % (state["checks"], len(state["failures"])))
-os._exit(0)
+record(run, "features")

@@ -5,12 +5,10 @@ panel shows a parse error inline, export writes a file through the dialog, and s
 a bearing and a gear are not blank. Writes {"ok", "checks", "failures", "log"} to
 $FREP_TEST_RESULT, then quits."""
 
-import json
 import os
 import time
-import traceback
 
-from harness import RESULT, TMP, check, log, progress, state
+from harness import TMP, check, log, progress, record
 
 
 def process_events(seconds=0.2):
@@ -190,20 +188,12 @@ def run():
 
     report = report_text()[report_before:]
     check("Traceback" not in report, "no Traceback in the report view:\n" + report[-3000:])
-    check(len(report_text()) > 0 or True, "report view found")
     log("report view: %d characters after the commands" % len(report))
     log("total %.1f s" % (time.time() - t0))
 
 
 def main():
-    try:
-        run()
-        state["ok"] = not state["failures"]
-    except Exception:
-        state["failures"].append("exception:\n" + traceback.format_exc())
-    with open(RESULT, "w") as f:
-        json.dump(state, f, indent=1)
-    os._exit(0)
+    record(run, "gui")
 
 
 from PySide import QtCore  # noqa: E402

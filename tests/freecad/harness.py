@@ -3,8 +3,10 @@
 record run_freecad.py reads back from $FREP_TEST_RESULT, and how a script adds to it.
 run_freecad.py puts this folder on PYTHONPATH, since freecadcmd does not."""
 
+import json
 import os
 import time
+import traceback
 
 RESULT = os.environ.get("FREP_TEST_RESULT", "/tmp/frep_freecad_result.json")
 TMP = os.environ.get("FREP_TEST_TMP", "/tmp")
@@ -21,6 +23,20 @@ def check(cond, what):
 def log(line):
     state["log"].append(line)
     progress(line)
+
+
+def record(run, name):
+    """Runs `run`, writes the result record (an exception is a failure) and leaves FreeCAD:
+    freecadcmd and the GUI would otherwise swallow the outcome or keep running."""
+    try:
+        run()
+        state["ok"] = not state["failures"]
+    except Exception:
+        state["failures"].append("exception:\n" + traceback.format_exc())
+    with open(RESULT, "w") as f:
+        json.dump(state, f, indent=1)
+    print("frep %s test: %d checks, %d failures" % (name, state["checks"], len(state["failures"])))
+    os._exit(0)
 
 
 def progress(line):
