@@ -232,27 +232,27 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
   d.surface_distance = [&](const Vec3& p) { return distance(p); };
   d.bound_surface_distance = true;
   d.cancel = options.cancel;
+  // Decimation keeps the positions of the vertices it keeps. Rounded to float first (as STL and
+  // 3MF store them), the exact checks of each collapse run on the coordinates that are written,
+  // so no sliver collapses and no pair starts to cross when the file is written. The certified
+  // mesh is valid as float (the mesher checks its edits rounded too); if it is not, it is kept.
+  TriMesh rounded = mesh;
+  for (Vec3& v : rounded.vertices)
+    for (int i = 0; i < 3; ++i) v[i] = double(float(v[i]));
+  const bool decimate_rounded = validate(rounded).valid();
   // The collapses are checked against their neighbourhood only: two sheets closer than the
-  // tolerance (a thin blade, a tube's walls) can still be pushed through each other, and a
-  // sliver can collapse when its corners are rounded to float (STL, 3MF). The result is checked
-  // whole, as computed and as float; a failure decimates again within half the bound, and the
-  // certified mesh itself is kept when no bound gives a valid one.
-  const auto valid = [](const TriMesh& m) {
-    if (!validate(m).valid()) return false;
-    TriMesh f = m;
-    for (Vec3& v : f.vertices)
-      for (int i = 0; i < 3; ++i) v[i] = double(float(v[i]));
-    return validate(f).valid();
-  };
-  for (int attempt = 0; attempt < kDecimationAttempts; ++attempt) {
+  // tolerance (a thin blade, a tube's walls) can still be pushed through each other. The result
+  // is checked whole; a failure decimates again within half the bound, and the certified mesh
+  // itself is kept when no bound gives a valid one.
+  for (int attempt = 0; decimate_rounded && attempt < kDecimationAttempts; ++attempt) {
     // 10 % spare for the points between the samples a collapse checks: the error of a flat
     // triangle over a smooth surface is quadratic, largest near the centroid, which is checked.
     // A mesh over the tolerance in places (met = false) is coarsened elsewhere: a collapse next
     // to a triangle already over it changes that triangle and is refused.
     d.max_error = 0.9 * tolerance / double(1 << attempt);
-    TriMesh trial = mesh;
+    TriMesh trial = rounded;
     decimate(trial, d);
-    if (valid(trial)) {
+    if (validate(trial).valid()) {
       mesh = std::move(trial);
       break;
     }
