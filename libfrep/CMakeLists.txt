@@ -67,6 +67,7 @@ add_library(frep_mesh
   src/mesh/boundary_smoothing.cpp
   src/mesh/decimate.cpp
   src/mesh/tolerance.cpp
+  src/mesh/volume_balance.cpp
   src/mesh/parametric_mesher.cpp
   src/mesh/validate.cpp
   src/mesh/validate_cgal.cpp

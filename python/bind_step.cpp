@@ -17,8 +17,10 @@ namespace {
 using namespace pybind11::literals;
 
 exchange::BrepOptions brep_options(const std::string& mode, std::size_t face_budget,
-                                   double resolution, double mesh_error, int threads) {
+                                   double resolution, double mesh_error, int threads,
+                                   double tolerance) {
   exchange::BrepOptions o;
+  o.mesh_tolerance = tolerance;
   o.mode = exchange::parse_brep_mode(mode);
   o.face_budget = face_budget;
   o.mesh_resolution = resolution;
@@ -89,9 +91,10 @@ the file does not read.)");
   m.def(
       "to_brep",
       [](const py::object& model, const std::string& mode, std::size_t face_budget,
-         double resolution, double mesh_error, int threads, const py::object& progress) {
+         double resolution, double mesh_error, int threads, double tolerance,
+         const py::object& progress) {
         const auto bodies = bodies_of(model, "shape");
-        auto o = brep_options(mode, face_budget, resolution, mesh_error, threads);
+        auto o = brep_options(mode, face_budget, resolution, mesh_error, threads, tolerance);
         // The BRep lowering reports no fraction; the job still watches the callable and Ctrl-C.
         const std::vector<exchange::BrepBody> out = run_job(progress, [&](JobControl& job) {
           o.cancel = &job.cancel;
@@ -102,21 +105,25 @@ the file does not read.)");
         return result;
       },
       "model"_a, "mode"_a = "auto", "face_budget"_a = exchange::BrepOptions{}.face_budget,
-      "resolution"_a = 0.0, "mesh_error"_a = 0.0, "threads"_a = 0, "progress"_a = py::none(),
+      "resolution"_a = 0.0, "mesh_error"_a = 0.0, "threads"_a = 0, "tolerance"_a = 0.0,
+      "progress"_a = py::none(),
       R"(The BRep of every body of `model` (a Shape, Body, list or FrepFile), as dicts: name,
 brep (OCCT BREP text: FreeCAD reads it with Part.Shape().importBrepFromString), exact, mesh_reason,
 solids, faces, triangles, mesh_error (mm), volume (mm^3), bbox, color.
 mode: 'exact' (refuse non-analytic bodies), 'mesh' or 'auto' (exact where analytic).
-face_budget: most planar faces of the mesh-based parts in total; resolution: mesher cell
-size in mm (<= 0: automatic); mesh_error: decimation tolerance in mm (<= 0: half a cell).
+tolerance: largest distance (mm) of the mesh-based faces from the true surface (<= 0: 1/2000
+of each meshed part's size, grown up to 16x while over face_budget, the most planar faces of
+the mesh-based parts in total); resolution: largest mesher cell in mm (<= 0: no cap);
+mesh_error > 0 (expert, without tolerance): a uniform mesh of `resolution` decimated within
+mesh_error mm of its own vertices.
 Raises ValueError over the face budget, RuntimeError when the lowering fails.
 progress: None or a callable(fraction) as in export(); returning False or raising stops the
 job (frep.Cancelled), as does Ctrl-C (KeyboardInterrupt).)");
   m.def(
       "brep_string",
-      [](const model::Shape& s, const std::string& mode, std::size_t face_budget,
-         double resolution) {
-        const auto o = brep_options(mode, face_budget, resolution, 0, 0);
+      [](const model::Shape& s, const std::string& mode, std::size_t face_budget, double resolution,
+         double tolerance) {
+        const auto o = brep_options(mode, face_budget, resolution, 0, 0, tolerance);
         std::string text;
         {
           py::gil_scoped_release nogil;
@@ -125,7 +132,7 @@ job (frep.Cancelled), as does Ctrl-C (KeyboardInterrupt).)");
         return text;
       },
       "shape"_a, "mode"_a = "auto", "face_budget"_a = exchange::BrepOptions{}.face_budget,
-      "resolution"_a = 0.0,
+      "resolution"_a = 0.0, "tolerance"_a = 0.0,
       "The OCCT BREP text of one shape (see to_brep for the options and failures).");
   m.def("first_non_exact", &exchange::first_non_exact, "shape"_a,
         "The kind name of the first node without an exact BRep lowering (e.g. 'round_union'), "
@@ -134,10 +141,10 @@ job (frep.Cancelled), as does Ctrl-C (KeyboardInterrupt).)");
       "write_step",
       [](const std::string& path, const py::object& model, const std::string& schema,
          const std::string& mode, std::size_t face_budget, double resolution,
-         const std::string& name, const py::object& progress) {
+         const std::string& name, double tolerance, const py::object& progress) {
         exchange::StepOptions o;
         o.schema = exchange::parse_step_schema(schema);
-        o.brep = brep_options(mode, face_budget, resolution, 0, 0);
+        o.brep = brep_options(mode, face_budget, resolution, 0, 0, tolerance);
         o.name = name;
         const auto bodies = bodies_of(model, "model");
         const exchange::StepReport r = step_job(path, bodies, o, progress);
@@ -147,10 +154,10 @@ job (frep.Cancelled), as does Ctrl-C (KeyboardInterrupt).)");
       },
       "path"_a, "model"_a, "schema"_a = "ap214", "mode"_a = "auto",
       "face_budget"_a = exchange::BrepOptions{}.face_budget, "resolution"_a = 0.0, "name"_a = "",
-      "progress"_a = py::none(),
+      "tolerance"_a = 0.0, "progress"_a = py::none(),
       R"(Writes `model` to a STEP file (one named, coloured product per body; an assembly of
 several), never leaving a partial file. schema: 'ap214' or 'ap242'; mode, face_budget,
-resolution as in to_brep. Returns a report dict: bodies (without BREP text), bytes, seconds.
+resolution, tolerance as in to_brep. Returns a report dict: bodies (without BREP text), bytes, seconds.
 progress: None or a callable(fraction) as in export(); returning False or raising stops the
 job with frep.Cancelled and leaves no file (Ctrl-C: KeyboardInterrupt).)");
 }

@@ -58,6 +58,33 @@ TEST(mesh_to_tolerance, sphere_within_a_hundredth_in_few_triangles) {
               tol * 4 * std::numbers::pi * r * r);
 }
 
+// Vertices on the surface put every chord of a convex face inside: at 0.05 mm a sphere r = 10
+// would lose about a third of the tolerance times its area (0.5 %). Balanced, the volume is the
+// sphere's to first order, and a torus (convex outside, saddle-shaped inside) likewise.
+TEST(mesh_to_tolerance, volume_is_not_biased_by_the_chords) {
+  const double tol = 0.05;
+  ToleranceStats st;
+  const double r = 10;
+  const TriMesh ball = mesh_to_tolerance(model::sphere(r), tol, {}, &st);
+  EXPECT_TRUE(st.volume_balanced);
+  EXPECT_TRUE(st.met);
+  EXPECT_TRUE(validate(ball).valid()) << validate(ball).summary();
+  const double v_ball = 4 * std::numbers::pi * r * r * r / 3;
+  EXPECT_NEAR(mass_properties(ball).volume / v_ball, 1, 2e-4);
+  // Torus R = 8, r = 3: volume 2 pi^2 R r^2, exact distance | |(rho - R, z)| - r |.
+  const double big = 8, small = 3;
+  const TriMesh ring = mesh_to_tolerance(model::torus(big, small), tol, {}, &st);
+  EXPECT_TRUE(st.volume_balanced);
+  EXPECT_TRUE(validate(ring).valid()) << validate(ring).summary();
+  EXPECT_NEAR(mass_properties(ring).volume /
+                  (2 * std::numbers::pi * std::numbers::pi * big * small * small),
+              1, 2e-4);
+  const double dev = worst_distance(ring, [&](const Vec3& p) {
+    return std::abs(std::hypot(std::hypot(p.x(), p.y()) - big, p.z()) - small);
+  });
+  EXPECT_LE(dev, tol);
+}
+
 TEST(mesh_to_tolerance, rotated_cube_keeps_its_corners_in_few_triangles) {
   GTEST_SKIP() << "open point of issue 15: the certified mesh leaves about 1 % of a rotated "
                   "cube's crease triangles unsharpened (0.37 cell off the crease), an error "

@@ -114,8 +114,10 @@ struct FieldMeasure {
 };
 
 // The body's volume from its field: a fine mesh, extrapolated from two resolutions (the mesh's
-// volume error falls with the square of the cell size on smooth faces), and its pieces. Rigid
-// moves are peeled off and equal shapes (a bearing's balls) meshed once.
+// volume error falls with the square of the cell size on smooth faces), and its pieces. When the
+// two differ by more than 0.5 % the coarser is not yet in that regime (a 0.75 mm blade in 0.66 mm
+// cells), and a third, finer mesh takes its place. Rigid moves are peeled off and equal shapes
+// (a bearing's balls) meshed once.
 FieldMeasure field_measure(model::Shape s) {
   while (s.kind() == model::NodeKind::Translate || s.kind() == model::NodeKind::Rotate)
     s = s.child(0);
@@ -127,17 +129,24 @@ FieldMeasure field_measure(model::Shape s) {
   mesh::MeshOptions o;
   o.threads = 2;
   o.resolution = side / 80;
-  const double coarse = mesh::mass_properties(mesh::mesh_shape(s, o)).volume;
+  double coarse = mesh::mass_properties(mesh::mesh_shape(s, o)).volume;
   o.resolution = side / 160;
-  const mesh::TriMesh fine_mesh = mesh::mesh_shape(s, o);
-  const double fine = mesh::mass_properties(fine_mesh).volume;
+  mesh::TriMesh fine_mesh = mesh::mesh_shape(s, o);
+  double fine = mesh::mass_properties(fine_mesh).volume;
+  if (std::abs(fine - coarse) > 5e-3 * std::abs(fine)) {
+    o.resolution = side / 320;
+    coarse = fine;
+    fine_mesh = mesh::mesh_shape(s, o);
+    fine = mesh::mass_properties(fine_mesh).volume;
+  }
   const FieldMeasure m{fine + (fine - coarse) / 3, test::connected_pieces(fine_mesh)};
   done.emplace_back(s, m);
   return m;
 }
 
 // Cases that fail today, each an open point of the STEP round-trip work, skipped with the reason
-// so the run shows them (a case that starts passing should leave this list).
+// so the run shows them (a case that starts passing should leave this list; FREP_RUN_OPEN_POINTS=1
+// runs them).
 const char* open_point(const Case& c) {
   if (c.part == "hex_bolt" || c.part == "hex_screw" || c.part == "socket_head_cap_screw")
     return "threaded parts: OCCT's thread booleans give an invalid exact solid, and the mesh "
@@ -171,7 +180,9 @@ class RoundTrip : public ::testing::TestWithParam<Case> {};
 
 TEST_P(RoundTrip, EveryBodyReadsBackAsOneValidSolid) {
   const Case& c = GetParam();
-  if (const char* why = open_point(c)) GTEST_SKIP() << why;
+  // FREP_RUN_OPEN_POINTS=1 runs the open points too, to see which pass.
+  if (const char* why = open_point(c); why && test::env_number("FREP_RUN_OPEN_POINTS", 0) == 0)
+    GTEST_SKIP() << why;
   const std::vector<Body> bodies = bodies_of(c);
   const fs::path dir = fs::temp_directory_path() / ("frep_round_trip_" + c.label);
   fs::remove_all(dir);

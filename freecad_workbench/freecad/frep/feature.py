@@ -451,14 +451,17 @@ def _with_progress(function, label, *args, **kwargs):
             raise
 
 
-def body_solids(bodies, resolution, face_budget, mode="Auto", label="frep"):
+def body_solids(bodies, resolution, face_budget, mode="Auto", label="frep", tolerance=0.0):
     """One list of Part solids per body: the exact or mesh-based BRep from libfrep when the
-    module has it, else a decimated mesh solid within the face budget. Shows FreeCAD's progress
-    bar (``label``) when the module reports progress; Esc stops it (cancelled_error())."""
+    module has it (mesh-based parts within ``tolerance`` mm of the true surface, 0 for libfrep's
+    default, with ``resolution`` as the largest cell), else a mesh solid within the face budget.
+    Shows FreeCAD's progress bar (``label``) when the module reports progress; Esc stops it
+    (cancelled_error())."""
     if hasattr(frep, "to_brep"):
         out = []
+        options = {"tolerance": tolerance} if tolerance > 0 else {}
         for b in _with_progress(frep.to_brep, label, bodies, mode=mode.lower(),
-                                face_budget=face_budget, resolution=resolution):
+                                face_budget=face_budget, resolution=resolution, **options):
             shape = Part.Shape()
             shape.importBrepFromString(b["brep"], False)
             if not shape.Solids:
@@ -532,8 +535,12 @@ class FeatureBase:
             obj.setEditorMode(name, ["ReadOnly", "Hidden"])
         if "Resolution" not in have:
             obj.addProperty("App::PropertyLength", "Resolution", _GROUP_FREP,
-                            "Mesher cell size for the mesh-based parts of the shape, mm "
+                            "Largest mesher cell for the mesh-based parts of the shape, mm "
                             "(0: the part's size / AutoResolutionDivisions, default 100)")
+        if "Tolerance" not in have:
+            obj.addProperty("App::PropertyLength", "Tolerance", _GROUP_FREP,
+                            "Largest distance of the mesh-based faces from the true surface, mm "
+                            "(0: 1/2000 of the part's size, grown while over FaceBudget)")
         if "FaceBudget" not in have:
             obj.addProperty("App::PropertyIntegerConstraint", "FaceBudget", _GROUP_FREP,
                             "Most planar faces the mesh-based parts of the shape may have")
@@ -581,7 +588,8 @@ class FeatureBase:
             bodies = self.bodies_with_material(obj)
             resolution = effective_resolution(obj, bodies)
             per_body = body_solids(bodies, resolution, int(obj.FaceBudget),
-                                   getattr(obj, "ShapeMode", "Auto"), "frep: %s" % obj.Label)
+                                   getattr(obj, "ShapeMode", "Auto"), "frep: %s" % obj.Label,
+                                   property_value(obj, "Tolerance"))
         except Exception as e:
             self._failed(obj, e)
             return

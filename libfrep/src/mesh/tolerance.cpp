@@ -22,6 +22,7 @@
 #include "memory_refusal.hpp"
 #include "parallel_for.hpp"
 #include "triangle_samples.hpp"
+#include "volume_balance.hpp"
 
 namespace frep::mesh {
 
@@ -257,8 +258,20 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
       break;
     }
   }
-  progress(0.95);
-  const double final_dev = measure(tape, mesh, options.region, threads, options.cancel).max;
+  progress(0.9);
+  double final_dev = measure(tape, mesh, options.region, threads, options.cancel).max;
+  // The faces' sag, one-sided on convex and concave faces, balanced by moving the vertices off
+  // the surface; kept when it stays valid (as float) and does not stray further than the tolerance
+  // or the mesh before it.
+  TriMesh balanced = detail::balance_volume(mesh, tape, options.region, threads, options.cancel);
+  for (Vec3& v : balanced.vertices)
+    for (int i = 0; i < 3; ++i) v[i] = double(float(v[i]));
+  const double balanced_dev = measure(tape, balanced, options.region, threads, options.cancel).max;
+  const bool balance = balanced_dev <= std::max(tolerance, final_dev) && validate(balanced).valid();
+  if (balance) {
+    mesh = std::move(balanced);
+    final_dev = balanced_dev;
+  }
   progress(1.0);
   if (stats) {
     stats->tolerance = tolerance;
@@ -268,6 +281,7 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
     stats->triangles = mesh.triangles.size();
     stats->max_deviation = final_dev;
     stats->met = final_dev <= tolerance;
+    stats->volume_balanced = balance;
   }
   return mesh;
 }

@@ -32,6 +32,10 @@ struct ToleranceStats {
   /// max_deviation <= tolerance. False only when even the finest cell tried did not get
   /// within it (a field whose |F| / |grad F| is not a distance near its creases).
   bool met = true;
+  /// The vertices were moved off the surface by their faces' mean sag, so the volume is the
+  /// solid's to first order (not less on convex faces); false when that moved the mesh further
+  /// than the tolerance or made it invalid, and the mesh keeps its vertices on the surface.
+  bool volume_balanced = false;
 };
 
 /// Meshes the surface F = 0 of `shape` within `tolerance` mm: a certified uniform mesh at a
@@ -42,7 +46,9 @@ struct ToleranceStats {
 /// `options` as for mesh_shape(); options.resolution > 0 caps the cell size. The result is
 /// valid like mesh_shape()'s (closed, 2-manifold, outward, free of self-intersections, also
 /// with its coordinates rounded to float): checked whole after decimation, which is redone
-/// within half the bound when it is not, the certified mesh kept as the last resort. Throws as mesh_shape() does, and
+/// within half the bound when it is not, the certified mesh kept as the last resort. Last, the
+/// vertices off creases move by their faces' mean sag (ToleranceStats::volume_balanced), so the
+/// volume is not biased low on convex faces. Throws as mesh_shape() does, and
 /// Error(InvalidParameter, "tolerance") for a tolerance out of range or one whose mesh would
 /// not fit options.memory_limit (the message names the finest tolerance that fits).
 TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance,
