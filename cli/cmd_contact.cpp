@@ -17,7 +17,7 @@ namespace {
 
 constexpr const char* kContactHelp =
     "usage: frep contact <a> [-p N=V]... [--body NAME] [<b> [-p N=V]... [--body NAME]]\n"
-    "                    [--resolution MM] [--threads N] [--json]\n"
+    "                    [--tolerance MM] [--resolution MM] [--threads N] [--json]\n"
     "\n"
     "Measures how two solids in place meet: the least clearance between their surfaces, or,\n"
     "when they overlap, the interference depth (printed as a negative clearance); a point on\n"
@@ -40,8 +40,10 @@ constexpr const char* kContactHelp =
     "options:\n"
     "  -p, --param NAME=VALUE  set a parameter of the model before it (repeatable)\n"
     "  --body NAME             use the body NAME of the model before it\n"
+    "  --tolerance MM          mesh within MM of the surfaces, adaptively (fewer triangles;\n"
+    "                          the same accuracy: the refinement is on the exact fields)\n"
     "  --resolution MM         mesh cell size in mm, > 0 (default: 1/60 of the smaller solid's\n"
-    "                          largest side)\n"
+    "                          largest side); with --tolerance, the largest cell\n"
     "  --threads N             worker threads, >= 1 (default: every core)\n"
     "  --json                  print one JSON object instead of text\n"
     "  -h, --help              show this help\n";
@@ -88,6 +90,8 @@ int run_contact(Args& args) {
       ops.back().bodies.push_back(v);
     } else if (args.option("--resolution", v)) {
       options.resolution = parse_resolution(v);
+    } else if (args.option("--tolerance", v)) {
+      options.tolerance = parse_tolerance(v);
     } else if (args.option("--threads", v)) {
       options.threads = parse_threads(v);
     } else if (args.peek() == "--json") {

@@ -111,11 +111,10 @@ the file does not read.)");
 brep (OCCT BREP text: FreeCAD reads it with Part.Shape().importBrepFromString), exact, mesh_reason,
 solids, faces, triangles, mesh_error (mm), volume (mm^3), bbox, color.
 mode: 'exact' (refuse non-analytic bodies), 'mesh' or 'auto' (exact where analytic).
-tolerance: largest distance (mm) of the mesh-based faces from the true surface (<= 0: 1/2000
-of each meshed part's size, grown up to 16x while over face_budget, the most planar faces of
-the mesh-based parts in total); resolution: largest mesher cell in mm (<= 0: no cap);
-mesh_error > 0 (expert, without tolerance): a uniform mesh of `resolution` decimated within
-mesh_error mm of its own vertices.
+face_budget: most planar faces of the mesh-based parts in total; tolerance: > 0 meshes them
+within that many mm of the true surface (mesh_to_tolerance; resolution then caps the cell);
+else resolution: mesher cell size in mm (<= 0: automatic) and mesh_error: decimation
+tolerance in mm (<= 0: 1/1000 of the part's size).
 Raises ValueError over the face budget, RuntimeError when the lowering fails.
 progress: None or a callable(fraction) as in export(); returning False or raising stops the
 job (frep.Cancelled), as does Ctrl-C (KeyboardInterrupt).)");

@@ -87,6 +87,7 @@ if(TARGET frep_step)
     step/brep_test.cpp
     step/step_writer_test.cpp
     step/round_trip_test.cpp
+    step/tolerance_volume_test.cpp
   )
   target_link_libraries(frep_step_tests PRIVATE frep_step TKernel TKMath TKG3d TKBRep TKGeomBase
     TKGeomAlgo TKTopAlgo TKXSBase TKSTEP TKXCAF TKXDESTEP TKLCAF TKCAF TKCDF)

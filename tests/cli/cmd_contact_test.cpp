@@ -74,6 +74,11 @@ TEST_F(PartsCli, ContactOfTwoBodiesIsTheGrooveClearance) {
   // raceway by a quarter of the middle, 12.5 / 4 um.
   EXPECT_NE(text.out.find("clearance    0.003125 mm"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("normal"), std::string::npos);
+  // Meshed to a tolerance the seeds are fewer; the refined value is the same.
+  const Outcome adaptive = frep({"contact", "ball_bearing", "--body", "ball_1", "--body",
+                                 "inner_race", "--tolerance", "0.02"});
+  ASSERT_EQ(adaptive.code, 0) << adaptive.err;
+  EXPECT_NE(adaptive.out.find("clearance    0.003125 mm"), std::string::npos) << adaptive.out;
 }
 
 TEST_F(PartsCli, ContactOfTwoModelsReportsAnInterference) {

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "frep/exchange/frep_reader.hpp"
 #include "frep/exchange/step_writer.hpp"
 #include "frep/field/bounds.hpp"
@@ -184,7 +186,9 @@ TEST_P(RoundTrip, EveryBodyReadsBackAsOneValidSolid) {
   if (const char* why = open_point(c); why && test::env_number("FREP_RUN_OPEN_POINTS", 0) == 0)
     GTEST_SKIP() << why;
   const std::vector<Body> bodies = bodies_of(c);
-  const fs::path dir = fs::temp_directory_path() / ("frep_round_trip_" + c.label);
+  // The process id keeps two runs of the test on one machine apart.
+  const fs::path dir =
+      fs::temp_directory_path() / ("frep_round_trip_" + c.label + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path p = dir / "part.step";

@@ -535,12 +535,13 @@ class FeatureBase:
             obj.setEditorMode(name, ["ReadOnly", "Hidden"])
         if "Resolution" not in have:
             obj.addProperty("App::PropertyLength", "Resolution", _GROUP_FREP,
-                            "Largest mesher cell for the mesh-based parts of the shape, mm "
+                            "Mesher cell for the mesh-based parts of the shape (the largest one "
+                            "with a Tolerance), mm "
                             "(0: the part's size / AutoResolutionDivisions, default 100)")
         if "Tolerance" not in have:
             obj.addProperty("App::PropertyLength", "Tolerance", _GROUP_FREP,
-                            "Largest distance of the mesh-based faces from the true surface, mm "
-                            "(0: 1/2000 of the part's size, grown while over FaceBudget)")
+                            "Largest distance of the mesh-based faces from the true surface, mm, "
+                            "meshed adaptively (0: a mesh of Resolution cells, decimated)")
         if "FaceBudget" not in have:
             obj.addProperty("App::PropertyIntegerConstraint", "FaceBudget", _GROUP_FREP,
                             "Most planar faces the mesh-based parts of the shape may have")

@@ -15,6 +15,7 @@
 #include "frep/field/point_eval.hpp"
 #include "frep/field/tape.hpp"
 #include "frep/mesh/mesher.hpp"
+#include "frep/mesh/tolerance.hpp"
 
 namespace frep::mesh {
 namespace {
@@ -164,17 +165,20 @@ TriMesh mesh_near(const model::Shape& s, const Box3& region, const ContactOption
   // The distance queries' CGAL mesh and AABB tree (an estimate from their element sizes, not
   // a measurement), in the mesher's estimate.
   m.extra_bytes_per_triangle = 300;
+  const auto mesh = [&] {
+    return o.tolerance > 0 ? mesh_to_tolerance(s, o.tolerance, m) : mesh_shape(s, m);
+  };
   if (!region.is_empty()) {
     m.region = region;
     try {
-      TriMesh t = mesh_shape(s, m);
+      TriMesh t = mesh();
       if (!t.empty()) return t;
     } catch (const Error& e) {
       if (e.code() == ErrorCode::Cancelled) throw;
     }
   }
   m.region = Box3::empty();
-  return mesh_shape(s, m);
+  return mesh();
 }
 
 struct Pair {
@@ -243,6 +247,8 @@ Contact contact(const model::Shape& a, const model::Shape& b, const ContactOptio
                 "contact: both shapes must be bounded (a box of each is needed to mesh it)");
   require(std::isfinite(options.resolution), "contact", "resolution", options.resolution,
           "finite; <= 0 for the default");
+  require(std::isfinite(options.tolerance) && options.tolerance >= 0, "contact", "tolerance",
+          options.tolerance, ">= 0 (0: uniform meshes)");
   require(options.candidates >= 1, "contact", "candidates", options.candidates, ">= 1");
   const double small = std::min(largest_side(ba), largest_side(bb));
   const double scale = std::max(largest_side(ba), largest_side(bb));

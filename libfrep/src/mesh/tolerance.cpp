@@ -125,6 +125,19 @@ Box3 model_bounds(const model::Shape& shape, const MeshOptions& o) {
   return o.region.is_empty() ? field::bounds(shape) : o.region;
 }
 
+// The faces' sag, one-sided on convex and concave faces, balanced by moving the vertices off
+// the surface (detail::balance_volume()); kept when it stays valid as float and does not stray
+// further than `limit` or the mesh before it (`deviation`, updated).
+bool balance_in_place(const std::shared_ptr<const field::Tape>& tape, TriMesh& mesh, double limit,
+                      double& deviation, const MeshOptions& options, unsigned threads) {
+  TriMesh balanced = detail::balance_volume(mesh, tape, options.region, threads, options.cancel);
+  const double dev = measure(tape, balanced, options.region, threads, options.cancel).max;
+  if (!(dev <= std::max(limit, deviation)) || !validate(balanced).valid()) return false;
+  mesh = std::move(balanced);
+  deviation = dev;
+  return true;
+}
+
 }  // namespace
 
 double default_tolerance(const Box3& bounds) {
@@ -260,18 +273,7 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
   }
   progress(0.9);
   double final_dev = measure(tape, mesh, options.region, threads, options.cancel).max;
-  // The faces' sag, one-sided on convex and concave faces, balanced by moving the vertices off
-  // the surface; kept when it stays valid (as float) and does not stray further than the tolerance
-  // or the mesh before it.
-  TriMesh balanced = detail::balance_volume(mesh, tape, options.region, threads, options.cancel);
-  for (Vec3& v : balanced.vertices)
-    for (int i = 0; i < 3; ++i) v[i] = double(float(v[i]));
-  const double balanced_dev = measure(tape, balanced, options.region, threads, options.cancel).max;
-  const bool balance = balanced_dev <= std::max(tolerance, final_dev) && validate(balanced).valid();
-  if (balance) {
-    mesh = std::move(balanced);
-    final_dev = balanced_dev;
-  }
+  const bool balance = balance_in_place(tape, mesh, tolerance, final_dev, options, threads);
   progress(1.0);
   if (stats) {
     stats->tolerance = tolerance;
@@ -284,6 +286,14 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
     stats->volume_balanced = balance;
   }
   return mesh;
+}
+
+bool balance_volume(const model::Shape& shape, TriMesh& mesh, double limit,
+                    const MeshOptions& options) {
+  const auto tape = field::compile(shape);
+  const unsigned threads = thread_count(options.threads);
+  double dev = measure(tape, mesh, options.region, threads, options.cancel).max;
+  return balance_in_place(tape, mesh, limit, dev, options, threads);
 }
 
 }  // namespace frep::mesh

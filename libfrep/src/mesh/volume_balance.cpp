@@ -7,6 +7,7 @@
 
 #include "frep/field/gradient_eval.hpp"
 #include "parallel_for.hpp"
+#include "triangle_intersection.hpp"
 
 namespace frep::mesh::detail {
 
@@ -20,6 +21,8 @@ constexpr double kSmoothCos = 0.819;
 constexpr double kReachShare = 0.1;
 // Passes of measuring the sag and moving the vertices.
 constexpr int kPasses = 2;
+// Rounds of taking back moves that made neighbouring triangles cross.
+constexpr int kUndoRounds = 4;
 
 // Signed first-order distance to the surface (negative inside); 0 for a point nearer a face of
 // `region` than the surface (a cap, which is flat and exact) or where the field has no gradient.
@@ -113,6 +116,37 @@ TriMesh balance_volume(const TriMesh& mesh, const std::shared_ptr<const field::T
       out.vertices[v] += (to - moved[v]) * mean_normal[v];
       moved[v] = to;
     }
+  }
+  for (Vec3& p : out.vertices)
+    for (int i = 0; i < 3; ++i) p[i] = double(float(p[i]));
+
+  // Moves that make triangles sharing a corner cross (a fin's two sides, a fan folded by
+  // unequal moves) are taken back, with every corner of the pair, until none is left; what
+  // is further apart is the caller's whole-mesh check.
+  std::vector<std::uint32_t> fan_start(nv + 1, 0), fan(3 * nt);
+  for (const Triangle& t : mesh.triangles)
+    for (const std::uint32_t v : t) ++fan_start[v + 1];
+  for (std::size_t v = 0; v < nv; ++v) fan_start[v + 1] += fan_start[v];
+  std::vector<std::uint32_t> fill(fan_start.begin(), fan_start.end() - 1);
+  for (std::size_t i = 0; i < nt; ++i)
+    for (const std::uint32_t v : mesh.triangles[i]) fan[fill[v]++] = std::uint32_t(i);
+  const auto points = [&](const Triangle& t) {
+    return TrianglePoints{out.vertices[t[0]], out.vertices[t[1]], out.vertices[t[2]]};
+  };
+  for (int round = 0; round < kUndoRounds; ++round) {
+    std::vector<std::uint32_t> undo;
+    for (std::size_t i = 0; i < nt; ++i) {
+      const Triangle& t = out.triangles[i];
+      for (const std::uint32_t v : t)
+        for (std::uint32_t k = fan_start[v]; k < fan_start[v + 1]; ++k) {
+          const Triangle& u = out.triangles[fan[k]];
+          if (fan[k] <= i || !triangles_intersect(t, points(t), u, points(u))) continue;
+          undo.insert(undo.end(), t.begin(), t.end());
+          undo.insert(undo.end(), u.begin(), u.end());
+        }
+    }
+    if (undo.empty()) break;
+    for (const std::uint32_t v : undo) out.vertices[v] = mesh.vertices[v];
   }
   return out;
 }

@@ -19,9 +19,10 @@ namespace frep::mesh::detail {
 // edge midpoints, area-weighted), which cancels the sag to first order: the volume
 // comes out within a few hundredths of a percent and the largest deviation falls (the centroid
 // sag shrinks by the move, the vertices leave the surface by less). Crease and corner vertices,
-// and points on the faces of a non-empty `region` (caps of a clipped solid), stay put. Returns
-// the mesh with the moves; the caller checks it (validity, deviation) and keeps whichever it
-// trusts.
+// and points on the faces of a non-empty `region` (caps of a clipped solid), stay put. The
+// result is rounded to float, and moves that make triangles sharing a corner cross are taken
+// back. Returns the mesh with the moves; the caller checks it whole (validity, deviation) and
+// keeps whichever it trusts.
 TriMesh balance_volume(const TriMesh& mesh, const std::shared_ptr<const field::Tape>& tape,
                        const Box3& region, unsigned threads, const std::atomic<bool>* cancel);
 

@@ -40,20 +40,18 @@ std::string_view to_string(BrepMode mode);
 struct BrepOptions {
   BrepMode mode = BrepMode::Auto;
   /// Most planar (triangle) faces the mesh-based parts of one call may have in total, > 0.
-  /// With the default tolerance, the tolerance grows (up to 16x) until the meshes fit;
-  /// a model whose meshes do not fit at the tolerance asked (or at 16x the default) is refused
+  /// A model whose meshes do not get under it (within mesh_tolerance, or mesh_error) is refused
   /// with the numbers (Error(InvalidParameter), where() "face_budget").
   std::size_t face_budget = 20000;
-  /// Largest distance (mm) of the mesh-based faces from the true surface; they are meshed by
-  /// mesh_to_tolerance(). <= 0: 1/2000 of each meshed part's largest side
-  /// (mesh::default_tolerance()), unless mesh_error is given.
+  /// Largest distance (mm) of the mesh-based faces from the true surface; > 0 meshes them by
+  /// mesh_to_tolerance() (mesh_resolution, if set, caps its cell; mesh_error is unused).
+  /// 0: a uniform mesh of mesh_resolution decimated within mesh_error, its volume balanced
+  /// (mesh::balance_volume()).
   double mesh_tolerance = 0;
-  /// Largest mesher cell in mm (a cap on mesh_to_tolerance()'s cell; with mesh_error, the
-  /// cell); <= 0: no cap.
+  /// Mesher cell size in mm; <= 0 picks 1/40 of the meshed part's largest side.
   double mesh_resolution = 0;
-  /// Expert path, > 0 with mesh_tolerance <= 0: a uniform mesh (of mesh_resolution, or 1/40 of
-  /// the part's side) decimated within this distance (mm) of its own vertices, bounded by the
-  /// mesh rather than by the field. <= 0: unused.
+  /// Largest distance (mm) decimation may move the surface away from the certified mesh's
+  /// vertices; <= 0 picks 1/1000 of the meshed part's largest side.
   double mesh_error = 0;
   /// Mesher threads; 0 uses every hardware thread.
   int threads = 0;

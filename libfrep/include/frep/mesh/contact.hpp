@@ -15,6 +15,10 @@ struct ContactOptions {
   /// Mesh cell size in mm used to find the closest (or deepest) region; <= 0 picks 1/60 of the
   /// smaller shape's largest side. Features smaller than about twice this may be missed.
   double resolution = 0;
+  /// > 0: the solids are meshed within this many mm of their surfaces by mesh_to_tolerance()
+  /// (`resolution` caps its cell), fewer triangles on flat faces; the refinement on the exact
+  /// fields gives the same accuracy. 0: uniform meshes of `resolution`.
+  double tolerance = 0;
   /// Meshing threads; 0 uses every hardware thread.
   int threads = 0;
   /// Vertex pairs (spread over the surfaces) refined on the exact fields, >= 1.
@@ -50,10 +54,10 @@ struct Contact {
 /// exact fields: each point is projected onto its surface with Newton steps on F and ∇F and the
 /// pair is improved by alternating closest-point projections, then by Newton steps on the
 /// distance over a's tangent plane (which converge where alternating projections stall: gaps of
-/// microns between nearly conformal surfaces, a ball in its groove). The gap found is therefore a local minimum of the distance, exact to about
-/// 1e-9 mm for smooth surfaces, and the global one when its region is wider than about two
-/// cells. Throws Error(InvalidParameter) for an unbounded shape or a bad option, and what
-/// mesh_shape() throws.
+/// microns between nearly conformal surfaces, a ball in its groove). The gap found is therefore a
+/// local minimum of the distance, exact to about 1e-9 mm for smooth surfaces, and the global one
+/// when its region is wider than about two cells. Throws Error(InvalidParameter) for an unbounded
+/// shape or a bad option, and what mesh_shape() throws.
 Contact contact(const model::Shape& a, const model::Shape& b, const ContactOptions& options = {});
 
 }  // namespace frep::mesh

@@ -54,6 +54,16 @@ struct ToleranceStats {
 TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance,
                           const MeshOptions& options = {}, ToleranceStats* stats = nullptr);
 
+/// Moves the vertices of `mesh` (a closed mesh of `shape` whose vertices lie on its surface)
+/// that are off creases by the mean signed distance of their faces from the surface, along
+/// their normal, so the faces' sag no longer takes volume away on convex faces (nor adds it on
+/// concave ones): what mesh_to_tolerance() does last, for meshes made otherwise (STEP's
+/// decimated uniform meshes). The moves are kept, rounded to float, only when the mesh stays
+/// valid and its deviation (as max_deviation()) is at most `limit` mm or what it was before;
+/// returns whether they were. options.region, threads and cancel apply.
+bool balance_volume(const model::Shape& shape, TriMesh& mesh, double limit,
+                    const MeshOptions& options = {});
+
 /// The deviation measure of ToleranceStats::max_deviation, for tests and front ends: the
 /// largest |F| / |grad F| at the vertices and the lattice of sixths of `mesh`'s triangles
 /// (points outside `region`, when it is not empty, count by their distance to its faces).

@@ -112,11 +112,12 @@ std::size_t shell_count(const mesh::TriMesh& m) {
   return n;
 }
 
-// The expert path (BrepOptions::mesh_error given): a uniform mesh decimated within that error
-// of its own vertices. Cells of mesh_resolution, or 1/40 of the side checked against 1/80: kept
-// when both have as many shells and volumes within 0.6 % (the error falls with the square of
-// the cell); else the 1/80 mesh, or, when their numbers of shells differ (a thin blade that a
-// coarse mesh breaks into pieces), the 1/160 one.
+// Without a tolerance: a uniform mesh decimated within mesh_error of its own vertices. Cells of
+// mesh_resolution, or 1/40 of the side checked against 1/80: kept when both have as many shells
+// and volumes within 0.6 % (the error falls with the square of the cell); else the 1/80 mesh, or,
+// when their numbers of shells differ (a thin blade that a coarse mesh breaks into pieces), the
+// 1/160 one. Then its volume is balanced (the chords' sag, all on one side of a convex face, took
+// 0.6-1 % of a handle's or a gear wheel's volume).
 void decimated_uniform_mesh(MeshJob& j, const model::Shape& s, mesh::MeshOptions mo,
                             const BrepOptions& o) {
   const Box3 b = field::bounds(s);
@@ -142,7 +143,7 @@ void decimated_uniform_mesh(MeshJob& j, const model::Shape& s, mesh::MeshOptions
     }
   }
   j.triangles = j.mesh.triangles.size();
-  j.max_error = o.mesh_error;
+  j.max_error = o.mesh_error > 0 ? o.mesh_error : b.size().maxCoeff() / 1000;
   auto grad = std::make_shared<field::GradientEvaluator>(field::compile(s));
   mesh::DecimateOptions d;
   d.max_error = j.max_error;
@@ -153,50 +154,27 @@ void decimated_uniform_mesh(MeshJob& j, const model::Shape& s, mesh::MeshOptions
   };
   const mesh::DecimateStats st = mesh::decimate(j.mesh, d);
   j.surface_error = std::max(st.max_surface_error, 0.0);
+  mesh::balance_volume(s, j.mesh, j.surface_error, mo);
 }
 
-// How far the default tolerance may grow to meet the face budget, and how many meshings that
-// may take.
-constexpr double kMostBudgetGrowth = 16;
-constexpr int kBudgetRetries = 3;
-
 void mesh_jobs(std::vector<MeshJob>& jobs, const std::vector<Body>& bodies, const BrepOptions& o) {
-  // Mesh-based parts come from mesh_to_tolerance() at the user's tolerance, or by default at
-  // 1/2000 of each part's side; a default that gives more faces than the budget grows (the
-  // budget met by the tolerance, never by a broken solid): a decimated mesh's triangles go about
-  // as 1 / tolerance, so by 1.25x the excess, at least 2x, at most 16x in all. A user's tolerance
-  // is kept and the model refused with the numbers.
-  const bool by_tolerance = o.mesh_tolerance > 0 || !(o.mesh_error > 0);
-  const bool default_tolerance = !(o.mesh_tolerance > 0);
   std::size_t total = 0;
-  double growth = 1;
-  for (int retry = 0; retry <= kBudgetRetries; ++retry) {
-    total = 0;
-    for (MeshJob& j : jobs) {
-      const model::Shape s = clipped(j.part);
-      mesh::MeshOptions mo;
-      mo.threads = o.threads;
-      mo.cancel = o.cancel;
-      if (!by_tolerance) {
-        decimated_uniform_mesh(j, s, mo, o);
-      } else {
-        const double tolerance = default_tolerance
-                                     ? mesh::default_tolerance(field::bounds(s)) * growth
-                                     : o.mesh_tolerance;
-        mo.resolution = o.mesh_resolution;
-        mesh::ToleranceStats st;
-        j.mesh = mesh::mesh_to_tolerance(s, tolerance, mo, &st);
-        j.triangles = st.uniform_triangles;
-        j.max_error = tolerance;
-        j.surface_error = st.max_deviation;
-      }
-      total += j.mesh.triangles.size();
+  for (MeshJob& j : jobs) {
+    const model::Shape s = clipped(j.part);
+    mesh::MeshOptions mo;
+    mo.threads = o.threads;
+    mo.cancel = o.cancel;
+    if (o.mesh_tolerance > 0) {
+      mo.resolution = o.mesh_resolution;
+      mesh::ToleranceStats st;
+      j.mesh = mesh::mesh_to_tolerance(s, o.mesh_tolerance, mo, &st);
+      j.triangles = st.uniform_triangles;
+      j.max_error = o.mesh_tolerance;
+      j.surface_error = st.max_deviation;
+    } else {
+      decimated_uniform_mesh(j, s, mo, o);
     }
-    if (total <= o.face_budget || !by_tolerance || !default_tolerance ||
-        growth >= kMostBudgetGrowth)
-      break;
-    growth = std::min(kMostBudgetGrowth,
-                      growth * std::max(2.0, 1.25 * double(total) / double(o.face_budget)));
+    total += j.mesh.triangles.size();
   }
   if (total > o.face_budget) {
     std::string detail;
@@ -206,11 +184,12 @@ void mesh_jobs(std::vector<MeshJob>& jobs, const std::vector<Body>& bodies, cons
                 " triangles from the mesher, " + std::to_string(j.mesh.triangles.size()) +
                 " after decimation within " + fmt(j.max_error) + " mm";
     }
-    throw Error(ErrorCode::InvalidParameter, "face_budget",
-                "step: the mesh-based parts need " + std::to_string(total) +
-                    " planar faces, over the face budget of " + std::to_string(o.face_budget) +
-                    " (" + detail + "); raise it with --face-budget " + std::to_string(total) +
-                    (by_tolerance ? " or give a larger --tolerance" : " or allow a coarser mesh"));
+    throw Error(
+        ErrorCode::InvalidParameter, "face_budget",
+        "step: the mesh-based parts need " + std::to_string(total) +
+            " planar faces, over the face budget of " + std::to_string(o.face_budget) + " (" +
+            detail + "); raise it with --face-budget " + std::to_string(total) +
+            (o.mesh_tolerance > 0 ? " or give a larger --tolerance" : " or allow a coarser mesh"));
   }
 }
 
