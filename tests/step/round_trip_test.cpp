@@ -153,20 +153,17 @@ const char* open_point(const Case& c) {
   if (c.part == "hex_bolt" || c.part == "hex_screw" || c.part == "socket_head_cap_screw")
     return "threaded parts: OCCT's thread booleans give an invalid exact solid, and the mesh "
            "written instead is 1 % under the field's volume and takes about a minute";
-  if (c.part == "corkscrew" || c.file == "samples/corkscrew.frep" || c.sample == "corkscrew")
-    return "corkscrew: the mesh-based blade reads back 1.3 % under the field's volume";
   if (c.part == "hex_nut" && !c.values.empty())
     return "hex nut at M3 and M24: the exact nut's volume is more than 2 % off the field's "
            "(M3: 51.56 mm3 exact, 47.53 field)";
   if (c.sample == "ball_bearing")
     return "ball bearing sample: 17 solids read back where the field has 18 pieces";
-  if (c.sample == "handle")
-    return "handle: the mesh-based body reads back 0.73 % under the field's volume";
   if (c.file == "samples/quadrics.frep")
     return "quadrics.frep: the cone body reads back as 2 solids where the field has 1";
   if (c.label == "bevel_gear_pair_defaults")
-    return "bevel gear pair (defaults): the wheel's mesh-based body reads back 0.64 % under the "
-           "field's volume (2044.2 mm3 against 2057.4)";
+    return "bevel gear pair (defaults): the wheel's mesh-based body reads back 0.54 % under the "
+           "field's volume (2046.2 mm3 against 2057.4): the tooth edges' crease chamfers, which "
+           "volume balancing leaves alone";
   if (c.label == "roller_chain_defaults")
     return "roller chain (defaults): the exact body has 11 solids where the field has 19 pieces, "
            "15 % of the volume missing";

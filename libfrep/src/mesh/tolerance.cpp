@@ -132,7 +132,10 @@ bool balance_in_place(const std::shared_ptr<const field::Tape>& tape, TriMesh& m
                       double& deviation, const MeshOptions& options, unsigned threads) {
   TriMesh balanced = detail::balance_volume(mesh, tape, options.region, threads, options.cancel);
   const double dev = measure(tape, balanced, options.region, threads, options.cancel).max;
-  if (!(dev <= std::max(limit, deviation)) || !validate(balanced).valid()) return false;
+  // Where a crease the moves leave alone sets the largest deviation, rounding to float alone
+  // changes it in the seventh digit: that much is not straying further.
+  if (!(dev <= std::max(limit, deviation) * (1 + 1e-6)) || !validate(balanced).valid())
+    return false;
   mesh = std::move(balanced);
   deviation = dev;
   return true;
