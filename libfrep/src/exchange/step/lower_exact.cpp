@@ -131,6 +131,22 @@ TopoDS_Shape transformed(const TopoDS_Shape& s, const gp_Trsf& t) {
   return tr.Shape();
 }
 
+// The fuse of solids that meet only on shared faces (a sweep's turns, end to end): the glue
+// option skips the general intersection of their faces.
+TopoDS_Shape glued_fuse(const std::vector<TopoDS_Shape>& pieces) {
+  TopTools_ListOfShape args, tools;
+  args.Append(pieces[0]);
+  for (std::size_t i = 1; i < pieces.size(); ++i) tools.Append(pieces[i]);
+  BRepAlgoAPI_Fuse fuse;
+  fuse.SetArguments(args);
+  fuse.SetTools(tools);
+  fuse.SetGlue(BOPAlgo_GlueShift);
+  fuse.SetRunParallel(false);
+  fuse.Build();
+  if (!fuse.IsDone() || fuse.HasErrors()) occt_failed("fuse of a sweep's turns");
+  return fuse.Shape();
+}
+
 TopoDS_Shape half_space(const Vec3& normal, double d, const Box3& world) {
   const double len = normal.norm();
   const Vec3 n = normal / len;
@@ -382,6 +398,10 @@ class Lowerer {
   // The profile is the child's section by the half-plane y = 0, x > 0; each of its points moves
   // by the screw motion (angle φ, lift φ·pitch/2π), which is what a pipe shell along a helix
   // does when its binormal is held on the z axis: the section stays in the meridian plane.
+  // After a whole turn the screw motion is a translation by the pitch, so one turn is swept and
+  // the others are its translated copies, glued on their common end faces: faces of one turn
+  // each, which OCCT's booleans intersect reliably (a face of 11 turns crossing a nut's bore
+  // was missed altogether), and one pipe of a turn instead of one of all of them.
   TopoDS_Shape helical_sweep(const Shape& s) {
     const double pitch = s.param("pitch"), turns = s.param("turns");
     const Shape& profile = s.child(0);
@@ -393,13 +413,23 @@ class Lowerer {
     const TopoDS_Shape section = boolean(Bop::Common, plane, {solid});
 
     const double radius = 0.5 * (pb.lo.x() + pb.hi.x());
-    Handle(Geom_CylindricalSurface) cyl = new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), radius);
-    Handle(Geom2d_Line) line = new Geom2d_Line(gp_Pnt2d(0, 0), gp_Dir2d(2 * kPi, pitch));
-    const double length = turns * std::hypot(2 * kPi, pitch);
-    TopoDS_Edge helix = BRepBuilderAPI_MakeEdge(line, cyl, 0.0, length);
-    BRepLib::BuildCurves3d(helix, 1e-7, GeomAbs_C2, 14, int(100 * turns + 10));
-    const TopoDS_Wire spine = BRepBuilderAPI_MakeWire(helix);
-
+    const int whole = int(std::floor(turns + 1e-9));
+    const double part = turns - whole;  // the last turn's fraction, swept on its own
+    const auto sweep = [&](const TopoDS_Face& face, double fraction) {
+      Handle(Geom_CylindricalSurface) cyl = new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), radius);
+      Handle(Geom2d_Line) line = new Geom2d_Line(gp_Pnt2d(0, 0), gp_Dir2d(2 * kPi, pitch));
+      TopoDS_Edge helix =
+          BRepBuilderAPI_MakeEdge(line, cyl, 0.0, fraction * std::hypot(2 * kPi, pitch));
+      BRepLib::BuildCurves3d(helix, 1e-7, GeomAbs_C2, 14, 110);
+      const TopoDS_Wire spine = BRepBuilderAPI_MakeWire(helix);
+      BRepOffsetAPI_MakePipeShell pipe(spine);
+      pipe.SetMode(gp_Dir(0, 0, 1));
+      pipe.SetTolerance(1e-6, 1e-6, 1e-4);
+      pipe.Add(BRepTools::OuterWire(face), false, false);
+      pipe.Build();
+      if (!pipe.IsDone() || !pipe.MakeSolid()) occt_failed("helical pipe sweep");
+      return pipe.Shape();
+    };
     std::vector<TopoDS_Shape> sweeps;
     for (TopExp_Explorer e(section, TopAbs_FACE); e.More(); e.Next()) {
       const TopoDS_Face face = TopoDS::Face(e.Current());
@@ -409,13 +439,21 @@ class Lowerer {
         throw Error(ErrorCode::Unsupported, "helical_sweep",
                     "step: helical_sweep of a profile with holes has no exact lowering");
       }
-      BRepOffsetAPI_MakePipeShell pipe(spine);
-      pipe.SetMode(gp_Dir(0, 0, 1));
-      pipe.SetTolerance(1e-6, 1e-6, 1e-4);
-      pipe.Add(BRepTools::OuterWire(face), false, false);
-      pipe.Build();
-      if (!pipe.IsDone() || !pipe.MakeSolid()) occt_failed("helical pipe sweep");
-      sweeps.push_back(pipe.Shape());
+      std::vector<TopoDS_Shape> pieces;
+      if (whole > 0) {
+        const TopoDS_Shape turn = sweep(face, 1.0);
+        for (int k = 0; k < whole; ++k) {
+          gp_Trsf up;
+          up.SetTranslation(gp_Vec(0, 0, k * pitch));
+          pieces.push_back(k == 0 ? turn : transformed(turn, up));
+        }
+      }
+      if (part > 1e-9) {
+        gp_Trsf up;
+        up.SetTranslation(gp_Vec(0, 0, whole * pitch));
+        pieces.push_back(transformed(sweep(face, part), up));
+      }
+      sweeps.push_back(pieces.size() == 1 ? pieces[0] : glued_fuse(pieces));
     }
     if (sweeps.empty()) {
       throw Error(ErrorCode::Unsupported, "helical_sweep",
