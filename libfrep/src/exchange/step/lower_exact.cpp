@@ -6,10 +6,13 @@
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_GTransform.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakeSolid.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
+#include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepFilletAPI_MakeFillet.hxx>
@@ -25,6 +28,7 @@
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
+#include <Bnd_Box.hxx>
 #include <GProp_GProps.hxx>
 #include <Geom2d_Line.hxx>
 #include <Geom_CylindricalSurface.hxx>
@@ -35,6 +39,8 @@
 #include <TopTools_MapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
+#include <TopoDS_Shell.hxx>
+#include <TopoDS_Solid.hxx>
 #include <cmath>
 #include <gp_Pln.hxx>
 #include <memory>
@@ -146,6 +152,58 @@ TopoDS_Shape glued_fuse(const std::vector<TopoDS_Shape>& pieces) {
   if (!fuse.IsDone() || fuse.HasErrors()) occt_failed("fuse of a sweep's turns");
   return fuse.Shape();
 }
+
+// The solid of a sweep's pieces laid end to end, each ending on the planar face the next one
+// starts on: every face but those inner caps, sewn (the pipes' ends agree to 1e-6 mm). Much
+// faster than a glued fuse (0.1 s against 5.6 s for a nut's 11 turns); null when the sewing
+// does not close one valid shell.
+TopoDS_Shape sewn_pieces(const std::vector<TopoDS_Shape>& pieces) {
+  std::vector<TopoDS_Face> faces;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    // The two planar faces of a piece are its caps; the lower one (in the middle of its box) is
+    // where it starts.
+    std::vector<std::pair<double, TopoDS_Face>> caps;
+    for (TopExp_Explorer f(pieces[k], TopAbs_FACE); f.More(); f.Next()) {
+      const TopoDS_Face face = TopoDS::Face(f.Current());
+      if (BRepAdaptor_Surface(face).GetType() == GeomAbs_Plane) {
+        Bnd_Box b;
+        BRepBndLib::Add(face, b);
+        double x0, y0, z0, x1, y1, z1;
+        b.Get(x0, y0, z0, x1, y1, z1);
+        caps.emplace_back(0.5 * (z0 + z1), face);
+      } else {
+        faces.push_back(face);
+      }
+    }
+    if (caps.size() != 2) return {};
+    if (caps[0].first > caps[1].first) std::swap(caps[0], caps[1]);
+    if (k == 0) faces.push_back(caps[0].second);
+    if (k + 1 == pieces.size()) faces.push_back(caps[1].second);
+  }
+  return sewn_solid(faces, 1e-5);
+}
+
+}  // namespace
+
+TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance) {
+  BRepBuilderAPI_Sewing sew(tolerance);
+  for (const TopoDS_Face& f : faces) sew.Add(f);
+  sew.Perform();
+  const TopoDS_Shape sewn = sew.SewedShape();
+  TopExp_Explorer shells(sewn, TopAbs_SHELL);
+  if (!shells.More()) return {};
+  const TopoDS_Shell shell = TopoDS::Shell(shells.Current());
+  shells.Next();
+  if (shells.More() || !BRep_Tool::IsClosed(shell) || sew.NbFreeEdges() > 0) return {};
+  BRepBuilderAPI_MakeSolid make(shell);
+  if (!make.IsDone()) return {};
+  TopoDS_Solid solid = make.Solid();
+  BRepLib::OrientClosedSolid(solid);
+  if (!BRepCheck_Analyzer(solid).IsValid()) return {};
+  return solid;
+}
+
+namespace {
 
 TopoDS_Shape half_space(const Vec3& normal, double d, const Box3& world) {
   const double len = normal.norm();
@@ -453,7 +511,9 @@ class Lowerer {
         up.SetTranslation(gp_Vec(0, 0, whole * pitch));
         pieces.push_back(transformed(sweep(face, part), up));
       }
-      sweeps.push_back(pieces.size() == 1 ? pieces[0] : glued_fuse(pieces));
+      TopoDS_Shape joined = pieces.size() == 1 ? pieces[0] : sewn_pieces(pieces);
+      if (joined.IsNull()) joined = glued_fuse(pieces);
+      sweeps.push_back(joined);
     }
     if (sweeps.empty()) {
       throw Error(ErrorCode::Unsupported, "helical_sweep",

@@ -2,6 +2,7 @@
 // Exact gears and racks: the outline of gear_geometry.hpp as edges (B-splines interpolating the
 // exact involute and fillet points, circular tip and root arcs, straight flanks), a planar face,
 // and a prism (spur, rack) or a pipe shell whose section turns with a helix (helical gears).
+#include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
@@ -21,6 +22,7 @@
 #include <Geom_CylindricalSurface.hxx>
 #include <TColgp_Array1OfPnt.hxx>
 #include <TColgp_HArray1OfPnt.hxx>
+#include <TopExp_Explorer.hxx>
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
 #include <algorithm>
@@ -152,8 +154,23 @@ TopoDS_Shape lower_gear(const model::Shape& s) {
   gp_Trsf mirror;
   mirror.SetMirror(gp_Ax2(gp_Pnt(0, 0, t / 2), gp_Dir(0, 0, 1)));
   const TopoDS_Shape lower = BRepBuilderAPI_Transform(upper, mirror, true);
-  // The halves meet on one face, the same outline: a glued fuse skips the general
-  // intersection of their swept faces (which took 30 s and more).
+  // The halves meet on one face, the same outline (mirrored onto itself): their other faces,
+  // sewn, bound the gear (0.1 s; a glued fuse took 2-6 s, the general fuse 30 s and more).
+  std::vector<TopoDS_Face> faces;
+  for (const TopoDS_Shape& half : {upper, lower}) {
+    for (TopExp_Explorer f(half, TopAbs_FACE); f.More(); f.Next()) {
+      const TopoDS_Face face = TopoDS::Face(f.Current());
+      const BRepAdaptor_Surface surface(face);
+      if (surface.GetType() == GeomAbs_Plane &&
+          std::abs(surface.Plane().Axis().Direction().Z()) > 1 - 1e-12 &&
+          std::abs(surface.Plane().Location().Z() - t / 2) < 1e-9 * (1 + t))
+        continue;
+      faces.push_back(face);
+    }
+  }
+  const TopoDS_Shape sewn = sewn_solid(faces, 1e-5);
+  if (!sewn.IsNull()) return sewn;
+  // Failing that, a glued fuse, which skips the general intersection of their swept faces.
   BRepAlgoAPI_Fuse fuse;
   TopTools_ListOfShape a, b;
   a.Append(upper);

@@ -2,9 +2,11 @@
 // Private: the OCCT side of the BRep lowering (included only by src/exchange/step/*.cpp).
 #pragma once
 
+#include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "frep/geometry.hpp"
 #include "frep/mesh/tri_mesh.hpp"
@@ -33,6 +35,10 @@ TopoDS_Shape lower_rack(const model::Shape& rack);
 /// vertices), with coplanar neighbours merged when `merge_coplanar`. Throws Error(Evaluation)
 /// when the result does not pass BRepCheck_Analyzer.
 TopoDS_Shape mesh_to_solid(const mesh::TriMesh& mesh, bool merge_coplanar);
+
+/// The solid bounded by `faces` (a closed surface whose pieces meet edge to edge within
+/// `tolerance` mm), sewn into one shell; a null shape when they do not close one valid solid.
+TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance);
 
 /// Applies the affine map `m` (bottom row 0 0 0 1): a similarity through gp_Trsf (faces keep
 /// their type), anything else through gp_GTrsf (faces become B-splines).
