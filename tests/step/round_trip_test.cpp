@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -16,9 +18,13 @@
 #include "frep/exchange/frep_reader.hpp"
 #include "frep/exchange/step_writer.hpp"
 #include "frep/field/bounds.hpp"
+#include "frep/field/point_eval.hpp"
+#include "frep/field/tape.hpp"
 #include "frep/mesh/mass_properties.hpp"
 #include "frep/mesh/mesher.hpp"
 #include "frep/model/node_kind.hpp"
+#include "frep/model/patterns.hpp"
+#include "frep/model/transforms.hpp"
 #include "frep/parts/part.hpp"
 #include "frep/parts/samples.hpp"
 #include "step_read.hpp"
@@ -113,15 +119,22 @@ struct FieldMeasure {
   std::size_t pieces = 0;  // connected pieces of the fine mesh
 };
 
-// The body's volume from its field: a fine mesh, extrapolated from two resolutions (the mesh's
-// volume error falls with the square of the cell size on smooth faces), and its pieces. Rigid
-// moves are peeled off and equal shapes (a bearing's balls) meshed once.
-FieldMeasure field_measure(model::Shape s) {
-  while (s.kind() == model::NodeKind::Translate || s.kind() == model::NodeKind::Rotate)
-    s = s.child(0);
-  static std::vector<std::pair<model::Shape, FieldMeasure>> done;
+// One shape's fine mesh, measured: as FieldMeasure, plus the mesh and its cell for the checks
+// of measure_apart().
+struct Meshed {
+  FieldMeasure m;
+  mesh::TriMesh mesh;
+  double cell = 0;  // mm
+};
+
+using MeshCache = std::vector<std::pair<model::Shape, std::unique_ptr<Meshed>>>;
+
+// The shape's volume from its field: a fine mesh, extrapolated from two resolutions (the mesh's
+// volume error falls with the square of the cell size on smooth faces), and its pieces. Equal
+// shapes (a bearing's balls, a chain's bushings) are meshed once per `done`.
+const Meshed& mesh_measure(const model::Shape& s, MeshCache& done) {
   for (const auto& [shape, m] : done)
-    if (model::equal(shape, s)) return m;
+    if (model::equal(shape, s)) return *m;
   const Box3 b = field::bounds(s);
   const double side = b.size().maxCoeff();
   mesh::MeshOptions o;
@@ -129,11 +142,147 @@ FieldMeasure field_measure(model::Shape s) {
   o.resolution = side / 80;
   const double coarse = mesh::mass_properties(mesh::mesh_shape(s, o)).volume;
   o.resolution = side / 160;
-  const mesh::TriMesh fine_mesh = mesh::mesh_shape(s, o);
-  const double fine = mesh::mass_properties(fine_mesh).volume;
-  const FieldMeasure m{fine + (fine - coarse) / 3, test::connected_pieces(fine_mesh)};
-  done.emplace_back(s, m);
-  return m;
+  auto m = std::make_unique<Meshed>();
+  m->mesh = mesh::mesh_shape(s, o);
+  m->cell = o.resolution;
+  const double fine = mesh::mass_properties(m->mesh).volume;
+  m->m = {fine + (fine - coarse) / 3, test::connected_pieces(m->mesh)};
+  done.emplace_back(s, std::move(m));
+  return *done.back().second;
+}
+
+// An operand of a union or a copy of an array's child, with the rigid map placing it.
+struct Placed {
+  model::Shape shape;
+  Mat4 place;
+};
+
+// `s` under `place` as the operands of its unions and the copies of its arrays (rigid moves
+// peeled off into the placement), down to the first node that is neither.
+void placed_leaves(const model::Shape& s, const Mat4& place, std::vector<Placed>& out) {
+  using model::NodeKind;
+  switch (s.kind()) {
+    case NodeKind::Translate:
+    case NodeKind::Rotate:
+      placed_leaves(s.child(0), place * model::transform_matrix(s), out);
+      return;
+    case NodeKind::Union:
+    case NodeKind::RUnion:
+      for (const model::Shape& c : s.children()) placed_leaves(c, place, out);
+      return;
+    case NodeKind::LinearArray:
+    case NodeKind::PolarArray:
+      for (int k = 0; k < int(s.param("n")); ++k) {
+        Mat4 m = Mat4::Identity();
+        if (s.kind() == NodeKind::LinearArray) {
+          m.topRightCorner<3, 1>() = k * Vec3(s.param("dx"), s.param("dy"), s.param("dz"));
+        } else {
+          const double a = k * model::polar_step_deg(s) * 3.14159265358979323846 / 180;
+          m.topLeftCorner<3, 3>() = Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix();
+        }
+        placed_leaves(s.child(0), place * m, out);
+      }
+      return;
+    default:
+      out.push_back({s, place});
+  }
+}
+
+// The pieces the inside {F < 0} of a leaf has where its mesh cannot tell: a double cone (a
+// quadric λ(x² + y²) − μz², clipped by operands that reach both nappes) is two pieces meeting
+// only at the apex, where F = 0, and its mesh joins them through a neck of its cell size.
+std::size_t leaf_pieces(const model::Shape& s, const Meshed& m) {
+  if (s.kind() != model::NodeKind::Intersection) return m.m.pieces;
+  for (const model::Shape& c : s.children()) {
+    if (c.kind() != model::NodeKind::Quadric) continue;
+    const auto q = c.params();  // A B C D E F G H J K
+    const bool double_cone = q[0] > 0 && q[1] > 0 && q[2] < 0 && q[3] == 0 && q[4] == 0 &&
+                             q[5] == 0 && q[6] == 0 && q[7] == 0 && q[8] == 0 && q[9] == 0;
+    const Box3 b = field::bounds(s);
+    if (double_cone && m.m.pieces == 1 && b.lo.z() < 0 && b.hi.z() > 0 && b.contains(Vec3::Zero()))
+      return 2;
+  }
+  return m.m.pieces;
+}
+
+// The measure of a body whose leaves (placed_leaves) keep apart: each leaf meshed at its own
+// size, the volumes and pieces added. Apart means that no vertex of either leaf's mesh, nor any
+// point a step of the finer of their cells from it along an axis, is inside the other leaf
+// (F < 0): two leaves that touch or overlap have vertices of the finer mesh on or in each
+// other. (Only the sign is read: a difference's field can be 0 far from its solid, on a face
+// the subtracted solid shares with it.) Nullopt when some two are not apart: the body is then
+// measured whole.
+std::optional<FieldMeasure> measure_apart(const std::vector<Placed>& leaves) {
+  MeshCache cache;
+  std::vector<const Meshed*> meshed;
+  std::vector<Box3> boxes;  // of each placed leaf's mesh
+  for (const Placed& l : leaves) {
+    meshed.push_back(&mesh_measure(l.shape, cache));
+    Box3 b = Box3::empty();
+    for (const Vec3& v : meshed.back()->mesh.vertices) {
+      const Vec3 w = (l.place * v.homogeneous()).head<3>();
+      b = b.united({w, w});
+    }
+    boxes.push_back(b);
+  }
+  std::vector<std::shared_ptr<field::PointEvaluator>> fields(leaves.size());
+  const auto outside = [&](std::size_t i, std::size_t j, double gap) {
+    // No vertex of leaf i, nor a point `gap` from it along an axis, inside leaf j.
+    if (!fields[j]) {
+      for (std::size_t k = 0; k < j; ++k)
+        if (model::equal(leaves[k].shape, leaves[j].shape) && fields[k]) fields[j] = fields[k];
+      if (!fields[j])
+        fields[j] = std::make_shared<field::PointEvaluator>(field::compile(leaves[j].shape));
+    }
+    const Mat4 to_j = leaves[j].place.inverse() * leaves[i].place;
+    const Box3 near = boxes[j].expanded(2 * gap);
+    for (const Vec3& v : meshed[i]->mesh.vertices) {
+      const Vec3 w = (leaves[i].place * v.homogeneous()).head<3>();
+      if (!near.contains(w)) continue;
+      const Vec3 u = (to_j * v.homogeneous()).head<3>();
+      for (int k = 0; k < 7; ++k) {
+        Vec3 d = Vec3::Zero();
+        if (k > 0) d[(k - 1) / 2] = k % 2 ? gap : -gap;
+        if (fields[j]->eval(u + to_j.topLeftCorner<3, 3>() * d) < 0) return false;
+      }
+    }
+    return true;
+  };
+  for (std::size_t i = 0; i < leaves.size(); ++i) {
+    for (std::size_t j = i + 1; j < leaves.size(); ++j) {
+      const double gap = std::min(meshed[i]->cell, meshed[j]->cell);
+      if (boxes[i].expanded(2 * gap).intersected(boxes[j]).is_empty()) continue;
+      if (!outside(i, j, gap) || !outside(j, i, gap)) return std::nullopt;
+    }
+  }
+  FieldMeasure f;
+  for (std::size_t i = 0; i < leaves.size(); ++i) {
+    f.volume += meshed[i]->m.volume;
+    f.pieces += leaf_pieces(leaves[i].shape, *meshed[i]);
+  }
+  return f;
+}
+
+// The body's volume and pieces from its field (mesh_measure). A union or array whose operands
+// keep apart is measured operand by operand, each meshed finely at its own size: the whole
+// body's cell (1/160 of a chain's length, 0.9 mm) would close up a bushing's 0.9 mm wall, and a
+// bearing's 0.29 mm its balls' 0.2 mm clearance.
+FieldMeasure field_measure(const model::Shape& s) {
+  std::vector<Placed> leaves;
+  placed_leaves(s, Mat4::Identity(), leaves);
+  const model::Shape key = leaves.size() == 1 ? leaves[0].shape : s;
+  static std::vector<std::pair<model::Shape, FieldMeasure>> done;  // a bearing's equal balls
+  for (const auto& [shape, m] : done)
+    if (model::equal(shape, key)) return m;
+  std::optional<FieldMeasure> f;
+  if (leaves.size() > 1) f = measure_apart(leaves);
+  if (!f) {
+    MeshCache cache;
+    const Meshed& m = mesh_measure(key, cache);
+    f = FieldMeasure{m.m.volume, leaves.size() == 1 ? leaf_pieces(key, m) : m.m.pieces};
+  }
+  done.emplace_back(key, *f);
+  return *f;
 }
 
 // Cases that fail today, each an open point of the STEP round-trip work, skipped with the reason
@@ -144,21 +293,11 @@ const char* open_point(const Case& c) {
            "written instead is 1 % under the field's volume and takes about a minute";
   if (c.part == "corkscrew" || c.file == "samples/corkscrew.frep" || c.sample == "corkscrew")
     return "corkscrew: the mesh-based blade reads back 1.3 % under the field's volume";
-  if (c.part == "hex_nut" && !c.values.empty())
-    return "hex nut at M3 and M24: the exact nut's volume is more than 2 % off the field's "
-           "(M3: 51.56 mm3 exact, 47.53 field)";
-  if (c.sample == "ball_bearing")
-    return "ball bearing sample: 17 solids read back where the field has 18 pieces";
   if (c.sample == "handle")
     return "handle: the mesh-based body reads back 0.73 % under the field's volume";
-  if (c.file == "samples/quadrics.frep")
-    return "quadrics.frep: the cone body reads back as 2 solids where the field has 1";
   if (c.label == "bevel_gear_pair_defaults")
     return "bevel gear pair (defaults): the wheel's mesh-based body reads back 0.64 % under the "
            "field's volume (2044.2 mm3 against 2057.4)";
-  if (c.label == "roller_chain_defaults")
-    return "roller chain (defaults): the exact body has 11 solids where the field has 19 pieces, "
-           "15 % of the volume missing";
   return nullptr;
 }
 
