@@ -13,6 +13,8 @@
 #include "frep/model/gear.hpp"
 #include "frep/parts/samples.hpp"
 #include "step_read.hpp"
+// White box: the writer's check of an exact BRep against its model (a private header).
+#include "../../libfrep/src/exchange/step/occt.hpp"
 #include "util/gear_area.hpp"
 
 namespace frep::exchange {
@@ -368,6 +370,29 @@ TEST(ToBrep, RefusesAMeshOverTheFaceBudget) {
     EXPECT_NE(m.find("'handle'"), std::string::npos) << m;
     EXPECT_EQ(m.find('\n'), std::string::npos);
   }
+}
+
+// The exact BRep of a model lies on the model's surface (within the triangulation's deflection);
+// a solid of another shape (OCCT's booleans can return one, valid, when they miss an
+// intersection) is found off it by about how far its faces are.
+TEST(SurfaceDeviation, FindsASolidOfAnotherShape) {
+  const model::Shape tube = model::subtract(
+      {model::cylinder(3, 10), model::translate(model::cylinder(1.5, 12), 0, 0, -1)});
+  const Box3 world = Box3::from_corners(Vec3(-5, -5, -2), Vec3(5, 5, 12));
+  const double deflection = 0.01;
+  const TopoDS_Shape right = step::lower_exact(tube, world, {});
+  EXPECT_LT(step::surface_deviation(right, tube, deflection), 3 * deflection);
+  // The tube with a bore of 1.2 (0.3 mm off), and without its bore (1.5 mm at the axis).
+  const model::Shape narrower = model::subtract(
+      {model::cylinder(3, 10), model::translate(model::cylinder(1.2, 12), 0, 0, -1)});
+  Vec3 at = Vec3::Zero();
+  const double off =
+      step::surface_deviation(step::lower_exact(narrower, world, {}), tube, deflection, &at);
+  EXPECT_NEAR(off, 0.3, 0.02);
+  EXPECT_NEAR(std::hypot(at.x(), at.y()), 1.2, 0.02);
+  EXPECT_GT(
+      step::surface_deviation(step::lower_exact(model::cylinder(3, 10), world, {}), tube, 0.05),
+      0.5);
 }
 
 TEST(BrepMode, ParsesTheThreeSpellings) {

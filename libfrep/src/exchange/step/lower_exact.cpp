@@ -19,6 +19,7 @@
 #include <BRepGProp.hxx>
 #include <BRepLProp_SLProps.hxx>
 #include <BRepLib.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepOffsetAPI_MakePipeShell.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCone.hxx>
@@ -32,6 +33,7 @@
 #include <GProp_GProps.hxx>
 #include <Geom2d_Line.hxx>
 #include <Geom_CylindricalSurface.hxx>
+#include <Poly_Triangulation.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
@@ -47,6 +49,8 @@
 
 #include "frep/error.hpp"
 #include "frep/field/bounds.hpp"
+#include "frep/field/gradient_eval.hpp"
+#include "frep/field/tape.hpp"
 #include "frep/model/patterns.hpp"
 #include "frep/model/transforms.hpp"
 #include "occt.hpp"
@@ -553,6 +557,51 @@ TopoDS_Shape apply_affine(const TopoDS_Shape& s, const Mat4& m) {
   BRepBuilderAPI_GTransform op(s, g, true);
   if (!op.IsDone()) occt_failed("general affine transform");
   return op.Shape();
+}
+
+double surface_deviation(const TopoDS_Shape& brep, const Shape& model, double deflection,
+                         Vec3* worst) {
+  BRepMesh_IncrementalMesh(brep, deflection, false, 0.5);
+  field::GradientEvaluator field(field::compile(model));
+  std::size_t faces = 0;
+  for (TopExp_Explorer f(brep, TopAbs_FACE); f.More(); f.Next()) ++faces;
+  const int per_face = int(std::max<std::size_t>(200, 60000 / std::max<std::size_t>(faces, 1)));
+  const double step = 1.5 * deflection;  // past a centre's distance from its face
+  double most = 0;
+  for (TopExp_Explorer f(brep, TopAbs_FACE); f.More(); f.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(f.Current());
+    TopLoc_Location loc;
+    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
+    if (tri.IsNull()) return HUGE_VAL;  // not checked, so not known to be right
+    const gp_Trsf to_world = loc.Transformation();
+    const bool reversed = face.Orientation() == TopAbs_REVERSED;
+    const int triangles = tri->NbTriangles();
+    for (int i = 1; i <= triangles; i += std::max(1, triangles / per_face)) {
+      int a, b, c;
+      tri->Triangle(i).Get(a, b, c);
+      const gp_Pnt pa = tri->Node(a).Transformed(to_world), pb = tri->Node(b).Transformed(to_world),
+                   pc = tri->Node(c).Transformed(to_world);
+      const Vec3 va(pa.X(), pa.Y(), pa.Z()), vb(pb.X(), pb.Y(), pb.Z()), vc(pc.X(), pc.Y(), pc.Z());
+      const Vec3 centre = (va + vb + vc) / 3;
+      const field::ValueGradient vg = field.eval(centre);
+      const double g = vg.gradient.norm();
+      double d = g > 0 ? std::abs(vg.value) / g : (vg.value == 0 ? 0 : HUGE_VAL);
+      if (d <= most) continue;
+      // The estimate fails where the field jumps (a sweep's end caps) or is flat: a point with
+      // the model's inside a step behind it and its outside a step ahead lies on its surface.
+      Vec3 n = (vb - va).cross(vc - va);
+      if (n.norm() > 0) {
+        n = (reversed ? -1.0 : 1.0) * n.normalized();
+        if (field.eval(centre + step * n).value > 0 && field.eval(centre - step * n).value < 0)
+          d = 0;
+      }
+      if (d > most) {
+        most = d;
+        if (worst) *worst = centre;
+      }
+    }
+  }
+  return most;
 }
 
 TopoDS_Shape lower_exact(const Shape& s, const Box3& world, const Substitutes& substitutes,

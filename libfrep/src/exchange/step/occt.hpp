@@ -40,6 +40,16 @@ TopoDS_Shape mesh_to_solid(const mesh::TriMesh& mesh, bool merge_coplanar);
 /// `tolerance` mm), sewn into one shell; a null shape when they do not close one valid solid.
 TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance);
 
+/// How far the faces of `brep` stray from the surface of `model`, sampled at the centres of up
+/// to 60000 triangles (spread over every face) of the faces' triangulations with `deflection`
+/// (mm; made when missing, left on the shape): the largest distance estimate |F| / |∇F| of the
+/// model's field, where the field does not change sign across the face within 1.5 deflections.
+/// A wrong boolean result (a bore lost from a nut's hole) has faces far off the model; an exact
+/// BRep of it stays within about `deflection`. `worst`, when given, receives the point that
+/// strays most. Infinite when a face has no triangulation.
+double surface_deviation(const TopoDS_Shape& brep, const model::Shape& model, double deflection,
+                         Vec3* worst = nullptr);
+
 /// Applies the affine map `m` (bottom row 0 0 0 1): a similarity through gp_Trsf (faces keep
 /// their type), anything else through gp_GTrsf (faces become B-splines).
 TopoDS_Shape apply_affine(const TopoDS_Shape& s, const Mat4& m);

@@ -247,6 +247,28 @@ std::size_t mesh_whole_body(Lowered& l, const std::vector<Body>& bodies, std::si
   return late[0].mesh.triangles.size();
 }
 
+// Throws when the faces of `brep`, the exact BRep of `body`, stray from the model's surface by
+// more than three triangulation deflections of 1e-3 of its size (the deflection measure()
+// triangulates with, so the triangulation is made once): Error(Unsupported) in auto mode, which
+// meshes the body instead, Error(Evaluation) otherwise.
+void check_on_model(const TopoDS_Shape& brep, const Body& body, BrepMode mode) {
+  Bnd_Box box;
+  BRepBndLib::Add(brep, box, false);
+  if (box.IsVoid()) return;
+  const double deflection = 1e-3 * std::sqrt(box.SquareExtent());
+  Vec3 at = Vec3::Zero();
+  const double off = step::surface_deviation(brep, body.shape, deflection, &at);
+  if (off <= 3 * deflection) return;
+  const std::string where = std::isfinite(off)
+                                ? fmt(off) + " mm off the model's surface at (" + fmt(at.x()) +
+                                      ", " + fmt(at.y()) + ", " + fmt(at.z()) + ")"
+                                : "not checkable against the model";
+  throw Error(mode == BrepMode::Auto ? ErrorCode::Unsupported : ErrorCode::Evaluation,
+              mode == BrepMode::Auto ? "exact BRep off the model" : body.name,
+              "step: the exact BRep of body '" + body.name + "' is " + where +
+                  (mode == BrepMode::Auto ? "" : "; try --step-mode mesh"));
+}
+
 std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOptions& o) {
   if (o.face_budget == 0) {
     throw_out_of_range("step", "face_budget", 0, ">= 1");
@@ -297,6 +319,9 @@ std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOpt
       if (o.mode == BrepMode::Auto && !TopExp_Explorer(l.shape, TopAbs_SOLID).More())
         throw Error(ErrorCode::Unsupported, "empty exact BRep",
                     "step: the exact BRep of body '" + bodies[i].name + "' is empty");
+      // ... or a valid solid of another shape (a swept face's intersection with a bore
+      // missed): the faces of an exact body must lie on the model's surface.
+      if (l.info.exact) check_on_model(l.shape, bodies[i], o.mode);
     } catch (const Error& e) {
       // A node the plan took for exact turned out not to be (a round whose operands do not
       // meet at right angles): in auto mode the whole body is meshed instead.
