@@ -90,6 +90,7 @@ struct MeshJob {
 struct Lowered {
   TopoDS_Shape shape;
   BrepBody info;
+  Vec3 centroid = Vec3::Zero();  // of the solid, mm (with info.volume: measure())
 };
 
 // Connected pieces of a triangle mesh (by shared vertices).
@@ -213,10 +214,14 @@ Box3 fine_box(const TopoDS_Shape& s, double size) {
 
 // Volume by adaptive integration (the fixed Gauss rule is off by 1e-3 on B-spline faces) and
 // the fine box; the triangulation is dropped again so that the BREP text stays geometry only.
-void measure(const TopoDS_Shape& s, BrepBody& info) {
+void measure(Lowered& l) {
+  const TopoDS_Shape& s = l.shape;
+  BrepBody& info = l.info;
   GProp_GProps props;
   BRepGProp::VolumeProperties(s, props, 1e-6);
   info.volume = props.Mass();
+  const gp_Pnt c = props.CentreOfMass();
+  l.centroid = Vec3(c.X(), c.Y(), c.Z());
   Bnd_Box rough;
   BRepBndLib::Add(s, rough, false);
   if (!rough.IsVoid()) {
@@ -303,10 +308,12 @@ std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOpt
     l.info.name = bodies[i].name;
     l.info.exact = l.info.triangles == 0 && l.info.mesh_reason.empty();
     if (bodies[i].material) l.info.color = bodies[i].material->color;
+    bool checked = false;  // BRepCheck-valid already (auto mode checks the exact BRep)
     try {
       l.shape = step::lower_exact(bodies[i].shape, worlds[i], subs[i]);
       // OCCT's booleans of helical sweeps (threads) sometimes give an invalid solid: in auto
       // mode that body is meshed too, like a node without an exact lowering.
+      checked = o.mode == BrepMode::Auto;
       if (o.mode == BrepMode::Auto && !BRepCheck_Analyzer(l.shape).IsValid()) {
         ShapeFix_Shape fix(l.shape);
         fix.Perform();
@@ -326,10 +333,11 @@ std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOpt
       // A node the plan took for exact turned out not to be (a round whose operands do not
       // meet at right angles): in auto mode the whole body is meshed instead.
       if (e.code() != ErrorCode::Unsupported || o.mode != BrepMode::Auto) throw;
+      checked = false;
       used += mesh_whole_body(l, bodies, i, worlds[i], o,
                               o.face_budget > used ? o.face_budget - used : 1, e.where());
     }
-    if (!BRepCheck_Analyzer(l.shape).IsValid()) {
+    if (!checked && !BRepCheck_Analyzer(l.shape).IsValid()) {
       ShapeFix_Shape fix(l.shape);
       fix.Perform();
       l.shape = fix.Shape();
@@ -339,7 +347,7 @@ std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOpt
                         "' does not pass BRepCheck_Analyzer; try --step-mode mesh");
       }
     }
-    measure(l.shape, l.info);
+    measure(l);
     if (l.info.solids == 0) {
       throw Error(ErrorCode::Evaluation, bodies[i].name,
                   "step: body '" + bodies[i].name + "' is empty");
@@ -422,7 +430,7 @@ std::vector<std::pair<std::size_t, std::string>> verify_step(const std::filesyst
     } else {
       const TopoDS_Shape& s = it->second;
       GProp_GProps props;
-      BRepGProp::VolumeProperties(s, props, 1e-6);
+      BRepGProp::VolumeProperties(s, props, 1e-5);  // ample for a check to 5e-3
       std::size_t closed = 0;
       for (TopExp_Explorer e(s, TopAbs_SOLID); e.More(); e.Next()) {
         TopExp_Explorer shell(e.Current(), TopAbs_SHELL);
@@ -492,12 +500,13 @@ void write_file(const std::filesystem::path& file, const std::vector<Lowered>& l
     TDataStd_Name::Set(part, TCollection_ExtendedString(l.info.name.c_str(), true));
     // CAx-IF geometric validation properties, so that a receiving system can check what it
     // read: volume, surface area and centroid of each part.
-    GProp_GProps vp, ap;
-    BRepGProp::VolumeProperties(local, vp, 1e-6);
+    // (The volume and centroid are measure()'s, moved into the part's frame.)
+    GProp_GProps ap;
     BRepGProp::SurfaceProperties(local, ap, 1e-6);
-    XCAFDoc_Volume::Set(part, vp.Mass());
+    XCAFDoc_Volume::Set(part, l.info.volume);
     XCAFDoc_Area::Set(part, ap.Mass());
-    XCAFDoc_Centroid::Set(part, vp.CentreOfMass());
+    XCAFDoc_Centroid::Set(
+        part, gp_Pnt(l.centroid.x(), l.centroid.y(), l.centroid.z()).Transformed(place.Inverted()));
     if (ap242 && bodies[i].material) {
       // The material as a product property (MATERIAL_DESIGNATION with its density in g/cm3).
       const parts::Material& m = *bodies[i].material;
@@ -622,7 +631,7 @@ StepReport write_step(const std::filesystem::path& path, const std::vector<Body>
           mesh_whole_body(l, bodies, i, world, options.brep, options.brep.face_budget,
                           "its exact BRep does not survive STEP");
         }
-        measure(l.shape, l.info);
+        measure(l);
       }
     }
     for (Lowered& l : lowered) report.bodies.push_back(std::move(l.info));
