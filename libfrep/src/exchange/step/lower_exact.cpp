@@ -275,7 +275,8 @@ TopoDS_Shape quadric(const Shape& s, const Box3& world, int sphere_axis) {
 
 class Lowerer {
  public:
-  Lowerer(const Substitutes& subs, int sphere_axis) : subs_(subs), sphere_axis_(sphere_axis) {}
+  Lowerer(const Substitutes& subs, int sphere_axis, bool one_pipe)
+      : subs_(subs), sphere_axis_(sphere_axis), one_pipe_(one_pipe) {}
 
   TopoDS_Shape lower(const Shape& s, const Box3& world) {
     if (auto it = subs_.find(s.id()); it != subs_.end()) return it->second;
@@ -502,6 +503,10 @@ class Lowerer {
                     "step: helical_sweep of a profile with holes has no exact lowering");
       }
       std::vector<TopoDS_Shape> pieces;
+      if (one_pipe_) {
+        sweeps.push_back(sweep(face, turns));
+        continue;
+      }
       if (whole > 0) {
         const TopoDS_Shape turn = sweep(face, 1.0);
         for (int k = 0; k < whole; ++k) {
@@ -529,6 +534,7 @@ class Lowerer {
 
   const Substitutes& subs_;
   int sphere_axis_;
+  bool one_pipe_;  // each helical sweep one pipe of all its turns
 };
 
 }  // namespace
@@ -566,38 +572,40 @@ double surface_deviation(const TopoDS_Shape& brep, const Shape& model, double de
   std::size_t faces = 0;
   for (TopExp_Explorer f(brep, TopAbs_FACE); f.More(); f.Next()) ++faces;
   const int per_face = int(std::max<std::size_t>(200, 60000 / std::max<std::size_t>(faces, 1)));
-  const double step = 1.5 * deflection;  // past a centre's distance from its face
+  const double step = 1.5 * deflection;
   double most = 0;
   for (TopExp_Explorer f(brep, TopAbs_FACE); f.More(); f.Next()) {
     const TopoDS_Face& face = TopoDS::Face(f.Current());
     TopLoc_Location loc;
     const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
-    if (tri.IsNull()) return HUGE_VAL;  // not checked, so not known to be right
-    const gp_Trsf to_world = loc.Transformation();
+    if (tri.IsNull() || !tri->HasUVNodes()) return HUGE_VAL;  // not checked: not known right
+    const BRepAdaptor_Surface surface(face);
     const bool reversed = face.Orientation() == TopAbs_REVERSED;
     const int triangles = tri->NbTriangles();
     for (int i = 1; i <= triangles; i += std::max(1, triangles / per_face)) {
+      // The point of the face at the triangle's centre in (u, v): on the face itself, inside it.
       int a, b, c;
       tri->Triangle(i).Get(a, b, c);
-      const gp_Pnt pa = tri->Node(a).Transformed(to_world), pb = tri->Node(b).Transformed(to_world),
-                   pc = tri->Node(c).Transformed(to_world);
-      const Vec3 va(pa.X(), pa.Y(), pa.Z()), vb(pb.X(), pb.Y(), pb.Z()), vc(pc.X(), pc.Y(), pc.Z());
-      const Vec3 centre = (va + vb + vc) / 3;
-      const field::ValueGradient vg = field.eval(centre);
+      const gp_XY uv = (tri->UVNode(a).XY() + tri->UVNode(b).XY() + tri->UVNode(c).XY()) / 3;
+      gp_Pnt p;
+      gp_Vec du, dv;
+      surface.D1(uv.X(), uv.Y(), p, du, dv);
+      const Vec3 at(p.X(), p.Y(), p.Z());
+      const field::ValueGradient vg = field.eval(at);
       const double g = vg.gradient.norm();
       double d = g > 0 ? std::abs(vg.value) / g : (vg.value == 0 ? 0 : HUGE_VAL);
       if (d <= most) continue;
       // The estimate fails where the field jumps (a sweep's end caps) or is flat: a point with
       // the model's inside a step behind it and its outside a step ahead lies on its surface.
-      Vec3 n = (vb - va).cross(vc - va);
-      if (n.norm() > 0) {
-        n = (reversed ? -1.0 : 1.0) * n.normalized();
-        if (field.eval(centre + step * n).value > 0 && field.eval(centre - step * n).value < 0)
-          d = 0;
+      const gp_Vec normal = du.Crossed(dv);
+      if (normal.Magnitude() > 0) {
+        const gp_Vec nd = normal.Normalized() * (reversed ? -1.0 : 1.0);
+        const Vec3 n(nd.X(), nd.Y(), nd.Z());
+        if (field.eval(at + step * n).value > 0 && field.eval(at - step * n).value < 0) d = 0;
       }
       if (d > most) {
         most = d;
-        if (worst) *worst = centre;
+        if (worst) *worst = at;
       }
     }
   }
@@ -605,8 +613,8 @@ double surface_deviation(const TopoDS_Shape& brep, const Shape& model, double de
 }
 
 TopoDS_Shape lower_exact(const Shape& s, const Box3& world, const Substitutes& substitutes,
-                         int sphere_axis) {
-  Lowerer l(substitutes, sphere_axis);
+                         int sphere_axis, bool one_pipe_sweeps) {
+  Lowerer l(substitutes, sphere_axis, one_pipe_sweeps);
   return l.lower(s, world);
 }
 

@@ -21,9 +21,12 @@ using Substitutes = std::map<const model::Node*, TopoDS_Shape>;
 /// unbounded operands are clipped to it). Nodes in `substitutes` are taken from there.
 /// Throws Error(Unsupported) for a node without an exact lowering, Error(Evaluation) when an
 /// OCCT operation fails. Spheres are made with their poles on the coordinate axis
-/// `sphere_axis` (0 x, 1 y, 2 z): the same solid, with other faces and seams.
+/// `sphere_axis` (0 x, 1 y, 2 z): the same solid, with other faces and seams. A helical sweep
+/// is one turn's pipe and translated copies of it, sewn; with `one_pipe_sweeps`, one pipe of
+/// all its turns (the same solid with longer faces, which OCCT's booleans get right in other
+/// cases).
 TopoDS_Shape lower_exact(const model::Shape& s, const Box3& world, const Substitutes& substitutes,
-                         int sphere_axis = 2);
+                         int sphere_axis = 2, bool one_pipe_sweeps = false);
 
 /// An InvoluteGear node as a solid: prism (spur) or twisted pipe shell (helical, double
 /// helical) of the exact outline (lower_gear.cpp).
@@ -40,13 +43,14 @@ TopoDS_Shape mesh_to_solid(const mesh::TriMesh& mesh, bool merge_coplanar);
 /// `tolerance` mm), sewn into one shell; a null shape when they do not close one valid solid.
 TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance);
 
-/// How far the faces of `brep` stray from the surface of `model`, sampled at the centres of up
-/// to 60000 triangles (spread over every face) of the faces' triangulations with `deflection`
-/// (mm; made when missing, left on the shape): the largest distance estimate |F| / |∇F| of the
-/// model's field, where the field does not change sign across the face within 1.5 deflections.
-/// A wrong boolean result (a bore lost from a nut's hole) has faces far off the model; an exact
-/// BRep of it stays within about `deflection`. `worst`, when given, receives the point that
-/// strays most. Infinite when a face has no triangulation.
+/// How far the faces of `brep` stray from the surface of `model`, sampled on each face at the
+/// (u, v) centres of up to 60000 triangles (spread over every face) of the faces'
+/// triangulations with `deflection` (mm; made when missing, left on the shape): the largest
+/// distance estimate |F| / |∇F| of the model's field, where the field does not change sign
+/// across the face within 1.5 deflections. A wrong boolean result (a bore lost from a nut's
+/// hole) has faces far off the model; an exact BRep of it is within its approximations (1e-4
+/// mm and less). `worst`, when given, receives the point that strays most. Infinite when a face
+/// has no triangulation.
 double surface_deviation(const TopoDS_Shape& brep, const model::Shape& model, double deflection,
                          Vec3* worst = nullptr);
 

@@ -252,26 +252,21 @@ std::size_t mesh_whole_body(Lowered& l, const std::vector<Body>& bodies, std::si
   return late[0].mesh.triangles.size();
 }
 
-// Throws when the faces of `brep`, the exact BRep of `body`, stray from the model's surface by
-// more than three triangulation deflections of 1e-3 of its size (the deflection measure()
-// triangulates with, so the triangulation is made once): Error(Unsupported) in auto mode, which
-// meshes the body instead, Error(Evaluation) otherwise.
-void check_on_model(const TopoDS_Shape& brep, const Body& body, BrepMode mode) {
+// True when the faces of `brep`, the exact BRep of `body`, lie on the model's surface within
+// three triangulation deflections of 1e-3 of its size (the deflection measure() triangulates
+// with, so the triangulation is made once); else false, with where they stray in `where`.
+bool on_model(const TopoDS_Shape& brep, const Body& body, std::string& where) {
   Bnd_Box box;
   BRepBndLib::Add(brep, box, false);
-  if (box.IsVoid()) return;
+  if (box.IsVoid()) return true;
   const double deflection = 1e-3 * std::sqrt(box.SquareExtent());
   Vec3 at = Vec3::Zero();
   const double off = step::surface_deviation(brep, body.shape, deflection, &at);
-  if (off <= 3 * deflection) return;
-  const std::string where = std::isfinite(off)
-                                ? fmt(off) + " mm off the model's surface at (" + fmt(at.x()) +
-                                      ", " + fmt(at.y()) + ", " + fmt(at.z()) + ")"
-                                : "not checkable against the model";
-  throw Error(mode == BrepMode::Auto ? ErrorCode::Unsupported : ErrorCode::Evaluation,
-              mode == BrepMode::Auto ? "exact BRep off the model" : body.name,
-              "step: the exact BRep of body '" + body.name + "' is " + where +
-                  (mode == BrepMode::Auto ? "" : "; try --step-mode mesh"));
+  if (off <= 3 * deflection) return true;
+  where = std::isfinite(off) ? fmt(off) + " mm off the model's surface at (" + fmt(at.x()) + ", " +
+                                   fmt(at.y()) + ", " + fmt(at.z()) + ")"
+                             : "not checkable against the model";
+  return false;
 }
 
 std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOptions& o) {
@@ -328,7 +323,24 @@ std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOpt
                     "step: the exact BRep of body '" + bodies[i].name + "' is empty");
       // ... or a valid solid of another shape (a swept face's intersection with a bore
       // missed): the faces of an exact body must lie on the model's surface.
-      if (l.info.exact) check_on_model(l.shape, bodies[i], o.mode);
+      std::string where;
+      if (l.info.exact && !on_model(l.shape, bodies[i], where)) {
+        // OCCT's booleans miss intersections of swept faces in some layouts of their turns and
+        // not in others (sweeps of one turn each are right for nuts where one pipe of all turns
+        // lost the bore; one pipe is right for an M6 bolt): the other layout is tried.
+        const TopoDS_Shape again = step::lower_exact(bodies[i].shape, worlds[i], subs[i], 2, true);
+        if (BRepCheck_Analyzer(again).IsValid() && TopExp_Explorer(again, TopAbs_SOLID).More() &&
+            on_model(again, bodies[i], where)) {
+          l.shape = again;
+        } else if (o.mode == BrepMode::Auto) {
+          throw Error(ErrorCode::Unsupported, "exact BRep off the model",
+                      "step: the exact BRep of body '" + bodies[i].name + "' is " + where);
+        } else {
+          throw Error(ErrorCode::Evaluation, bodies[i].name,
+                      "step: the exact BRep of body '" + bodies[i].name + "' is " + where +
+                          "; try --step-mode mesh");
+        }
+      }
     } catch (const Error& e) {
       // A node the plan took for exact turned out not to be (a round whose operands do not
       // meet at right angles): in auto mode the whole body is meshed instead.
