@@ -6,16 +6,20 @@
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_GTransform.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakeSolid.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
+#include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepFilletAPI_MakeFillet.hxx>
 #include <BRepGProp.hxx>
 #include <BRepLProp_SLProps.hxx>
 #include <BRepLib.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepOffsetAPI_MakePipeShell.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCone.hxx>
@@ -25,9 +29,11 @@
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
+#include <Bnd_Box.hxx>
 #include <GProp_GProps.hxx>
 #include <Geom2d_Line.hxx>
 #include <Geom_CylindricalSurface.hxx>
+#include <Poly_Triangulation.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
@@ -35,12 +41,16 @@
 #include <TopTools_MapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
+#include <TopoDS_Shell.hxx>
+#include <TopoDS_Solid.hxx>
 #include <cmath>
 #include <gp_Pln.hxx>
 #include <memory>
 
 #include "frep/error.hpp"
 #include "frep/field/bounds.hpp"
+#include "frep/field/gradient_eval.hpp"
+#include "frep/field/tape.hpp"
 #include "frep/model/patterns.hpp"
 #include "frep/model/transforms.hpp"
 #include "occt.hpp"
@@ -131,6 +141,74 @@ TopoDS_Shape transformed(const TopoDS_Shape& s, const gp_Trsf& t) {
   return tr.Shape();
 }
 
+// The fuse of solids that meet only on shared faces (a sweep's turns, end to end): the glue
+// option skips the general intersection of their faces.
+TopoDS_Shape glued_fuse(const std::vector<TopoDS_Shape>& pieces) {
+  TopTools_ListOfShape args, tools;
+  args.Append(pieces[0]);
+  for (std::size_t i = 1; i < pieces.size(); ++i) tools.Append(pieces[i]);
+  BRepAlgoAPI_Fuse fuse;
+  fuse.SetArguments(args);
+  fuse.SetTools(tools);
+  fuse.SetGlue(BOPAlgo_GlueShift);
+  fuse.SetRunParallel(false);
+  fuse.Build();
+  if (!fuse.IsDone() || fuse.HasErrors()) occt_failed("fuse of a sweep's turns");
+  return fuse.Shape();
+}
+
+// The solid of a sweep's pieces laid end to end, each ending on the planar face the next one
+// starts on: every face but those inner caps, sewn (the pipes' ends agree to 1e-6 mm). Much
+// faster than a glued fuse (0.1 s against 5.6 s for a nut's 11 turns); null when the sewing
+// does not close one valid shell.
+TopoDS_Shape sewn_pieces(const std::vector<TopoDS_Shape>& pieces) {
+  std::vector<TopoDS_Face> faces;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    // The two planar faces of a piece are its caps; the lower one (in the middle of its box) is
+    // where it starts.
+    std::vector<std::pair<double, TopoDS_Face>> caps;
+    for (TopExp_Explorer f(pieces[k], TopAbs_FACE); f.More(); f.Next()) {
+      const TopoDS_Face face = TopoDS::Face(f.Current());
+      if (BRepAdaptor_Surface(face).GetType() == GeomAbs_Plane) {
+        Bnd_Box b;
+        BRepBndLib::Add(face, b);
+        double x0, y0, z0, x1, y1, z1;
+        b.Get(x0, y0, z0, x1, y1, z1);
+        caps.emplace_back(0.5 * (z0 + z1), face);
+      } else {
+        faces.push_back(face);
+      }
+    }
+    if (caps.size() != 2) return {};
+    if (caps[0].first > caps[1].first) std::swap(caps[0], caps[1]);
+    if (k == 0) faces.push_back(caps[0].second);
+    if (k + 1 == pieces.size()) faces.push_back(caps[1].second);
+  }
+  return sewn_solid(faces, 1e-5);
+}
+
+}  // namespace
+
+TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance) {
+  BRepBuilderAPI_Sewing sew(tolerance);
+  for (const TopoDS_Face& f : faces) sew.Add(f);
+  sew.Perform();
+  const TopoDS_Shape sewn = sew.SewedShape();
+  TopExp_Explorer shells(sewn, TopAbs_SHELL);
+  if (!shells.More()) return {};
+  const TopoDS_Shell shell = TopoDS::Shell(shells.Current());
+  shells.Next();
+  if (shells.More() || !BRep_Tool::IsClosed(shell) || sew.NbFreeEdges() > 0) return {};
+  BRepBuilderAPI_MakeSolid make(shell);
+  if (!make.IsDone()) return {};
+  TopoDS_Solid solid = make.Solid();
+  BRepLib::OrientClosedSolid(solid);
+  if (!BRepCheck_Analyzer(solid).IsValid()) return {};
+  return solid;
+}
+
+namespace {
+
 TopoDS_Shape half_space(const Vec3& normal, double d, const Box3& world) {
   const double len = normal.norm();
   const Vec3 n = normal / len;
@@ -197,7 +275,8 @@ TopoDS_Shape quadric(const Shape& s, const Box3& world, int sphere_axis) {
 
 class Lowerer {
  public:
-  Lowerer(const Substitutes& subs, int sphere_axis) : subs_(subs), sphere_axis_(sphere_axis) {}
+  Lowerer(const Substitutes& subs, int sphere_axis, bool one_pipe)
+      : subs_(subs), sphere_axis_(sphere_axis), one_pipe_(one_pipe) {}
 
   TopoDS_Shape lower(const Shape& s, const Box3& world) {
     if (auto it = subs_.find(s.id()); it != subs_.end()) return it->second;
@@ -382,6 +461,10 @@ class Lowerer {
   // The profile is the child's section by the half-plane y = 0, x > 0; each of its points moves
   // by the screw motion (angle φ, lift φ·pitch/2π), which is what a pipe shell along a helix
   // does when its binormal is held on the z axis: the section stays in the meridian plane.
+  // After a whole turn the screw motion is a translation by the pitch, so one turn is swept and
+  // the others are its translated copies, glued on their common end faces: faces of one turn
+  // each, which OCCT's booleans intersect reliably (a face of 11 turns crossing a nut's bore
+  // was missed altogether), and one pipe of a turn instead of one of all of them.
   TopoDS_Shape helical_sweep(const Shape& s) {
     const double pitch = s.param("pitch"), turns = s.param("turns");
     const Shape& profile = s.child(0);
@@ -393,13 +476,23 @@ class Lowerer {
     const TopoDS_Shape section = boolean(Bop::Common, plane, {solid});
 
     const double radius = 0.5 * (pb.lo.x() + pb.hi.x());
-    Handle(Geom_CylindricalSurface) cyl = new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), radius);
-    Handle(Geom2d_Line) line = new Geom2d_Line(gp_Pnt2d(0, 0), gp_Dir2d(2 * kPi, pitch));
-    const double length = turns * std::hypot(2 * kPi, pitch);
-    TopoDS_Edge helix = BRepBuilderAPI_MakeEdge(line, cyl, 0.0, length);
-    BRepLib::BuildCurves3d(helix, 1e-7, GeomAbs_C2, 14, int(100 * turns + 10));
-    const TopoDS_Wire spine = BRepBuilderAPI_MakeWire(helix);
-
+    const int whole = int(std::floor(turns + 1e-9));
+    const double part = turns - whole;  // the last turn's fraction, swept on its own
+    const auto sweep = [&](const TopoDS_Face& face, double fraction) {
+      Handle(Geom_CylindricalSurface) cyl = new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), radius);
+      Handle(Geom2d_Line) line = new Geom2d_Line(gp_Pnt2d(0, 0), gp_Dir2d(2 * kPi, pitch));
+      TopoDS_Edge helix =
+          BRepBuilderAPI_MakeEdge(line, cyl, 0.0, fraction * std::hypot(2 * kPi, pitch));
+      BRepLib::BuildCurves3d(helix, 1e-7, GeomAbs_C2, 14, 110);
+      const TopoDS_Wire spine = BRepBuilderAPI_MakeWire(helix);
+      BRepOffsetAPI_MakePipeShell pipe(spine);
+      pipe.SetMode(gp_Dir(0, 0, 1));
+      pipe.SetTolerance(1e-6, 1e-6, 1e-4);
+      pipe.Add(BRepTools::OuterWire(face), false, false);
+      pipe.Build();
+      if (!pipe.IsDone() || !pipe.MakeSolid()) occt_failed("helical pipe sweep");
+      return pipe.Shape();
+    };
     std::vector<TopoDS_Shape> sweeps;
     for (TopExp_Explorer e(section, TopAbs_FACE); e.More(); e.Next()) {
       const TopoDS_Face face = TopoDS::Face(e.Current());
@@ -409,13 +502,27 @@ class Lowerer {
         throw Error(ErrorCode::Unsupported, "helical_sweep",
                     "step: helical_sweep of a profile with holes has no exact lowering");
       }
-      BRepOffsetAPI_MakePipeShell pipe(spine);
-      pipe.SetMode(gp_Dir(0, 0, 1));
-      pipe.SetTolerance(1e-6, 1e-6, 1e-4);
-      pipe.Add(BRepTools::OuterWire(face), false, false);
-      pipe.Build();
-      if (!pipe.IsDone() || !pipe.MakeSolid()) occt_failed("helical pipe sweep");
-      sweeps.push_back(pipe.Shape());
+      std::vector<TopoDS_Shape> pieces;
+      if (one_pipe_) {
+        sweeps.push_back(sweep(face, turns));
+        continue;
+      }
+      if (whole > 0) {
+        const TopoDS_Shape turn = sweep(face, 1.0);
+        for (int k = 0; k < whole; ++k) {
+          gp_Trsf up;
+          up.SetTranslation(gp_Vec(0, 0, k * pitch));
+          pieces.push_back(k == 0 ? turn : transformed(turn, up));
+        }
+      }
+      if (part > 1e-9) {
+        gp_Trsf up;
+        up.SetTranslation(gp_Vec(0, 0, whole * pitch));
+        pieces.push_back(transformed(sweep(face, part), up));
+      }
+      TopoDS_Shape joined = pieces.size() == 1 ? pieces[0] : sewn_pieces(pieces);
+      if (joined.IsNull()) joined = glued_fuse(pieces);
+      sweeps.push_back(joined);
     }
     if (sweeps.empty()) {
       throw Error(ErrorCode::Unsupported, "helical_sweep",
@@ -427,6 +534,7 @@ class Lowerer {
 
   const Substitutes& subs_;
   int sphere_axis_;
+  bool one_pipe_;  // each helical sweep one pipe of all its turns
 };
 
 }  // namespace
@@ -457,9 +565,56 @@ TopoDS_Shape apply_affine(const TopoDS_Shape& s, const Mat4& m) {
   return op.Shape();
 }
 
+double surface_deviation(const TopoDS_Shape& brep, const Shape& model, double deflection,
+                         Vec3* worst) {
+  BRepMesh_IncrementalMesh(brep, deflection, false, 0.5);
+  field::GradientEvaluator field(field::compile(model));
+  std::size_t faces = 0;
+  for (TopExp_Explorer f(brep, TopAbs_FACE); f.More(); f.Next()) ++faces;
+  const int per_face = int(std::max<std::size_t>(200, 60000 / std::max<std::size_t>(faces, 1)));
+  const double step = 1.5 * deflection;
+  double most = 0;
+  for (TopExp_Explorer f(brep, TopAbs_FACE); f.More(); f.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(f.Current());
+    TopLoc_Location loc;
+    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
+    if (tri.IsNull() || !tri->HasUVNodes()) return HUGE_VAL;  // not checked: not known right
+    const BRepAdaptor_Surface surface(face);
+    const bool reversed = face.Orientation() == TopAbs_REVERSED;
+    const int triangles = tri->NbTriangles();
+    for (int i = 1; i <= triangles; i += std::max(1, triangles / per_face)) {
+      // The point of the face at the triangle's centre in (u, v): on the face itself, inside it.
+      int a, b, c;
+      tri->Triangle(i).Get(a, b, c);
+      const gp_XY uv = (tri->UVNode(a).XY() + tri->UVNode(b).XY() + tri->UVNode(c).XY()) / 3;
+      gp_Pnt p;
+      gp_Vec du, dv;
+      surface.D1(uv.X(), uv.Y(), p, du, dv);
+      const Vec3 at(p.X(), p.Y(), p.Z());
+      const field::ValueGradient vg = field.eval(at);
+      const double g = vg.gradient.norm();
+      double d = g > 0 ? std::abs(vg.value) / g : (vg.value == 0 ? 0 : HUGE_VAL);
+      if (d <= most) continue;
+      // The estimate fails where the field jumps (a sweep's end caps) or is flat: a point with
+      // the model's inside a step behind it and its outside a step ahead lies on its surface.
+      const gp_Vec normal = du.Crossed(dv);
+      if (normal.Magnitude() > 0) {
+        const gp_Vec nd = normal.Normalized() * (reversed ? -1.0 : 1.0);
+        const Vec3 n(nd.X(), nd.Y(), nd.Z());
+        if (field.eval(at + step * n).value > 0 && field.eval(at - step * n).value < 0) d = 0;
+      }
+      if (d > most) {
+        most = d;
+        if (worst) *worst = at;
+      }
+    }
+  }
+  return most;
+}
+
 TopoDS_Shape lower_exact(const Shape& s, const Box3& world, const Substitutes& substitutes,
-                         int sphere_axis) {
-  Lowerer l(substitutes, sphere_axis);
+                         int sphere_axis, bool one_pipe_sweeps) {
+  Lowerer l(substitutes, sphere_axis, one_pipe_sweeps);
   return l.lower(s, world);
 }
 

@@ -90,6 +90,7 @@ struct MeshJob {
 struct Lowered {
   TopoDS_Shape shape;
   BrepBody info;
+  Vec3 centroid = Vec3::Zero();  // of the solid, mm (with info.volume: measure())
 };
 
 // Connected pieces of a triangle mesh (by shared vertices).
@@ -220,10 +221,14 @@ Box3 fine_box(const TopoDS_Shape& s, double size) {
 
 // Volume by adaptive integration (the fixed Gauss rule is off by 1e-3 on B-spline faces) and
 // the fine box; the triangulation is dropped again so that the BREP text stays geometry only.
-void measure(const TopoDS_Shape& s, BrepBody& info) {
+void measure(Lowered& l) {
+  const TopoDS_Shape& s = l.shape;
+  BrepBody& info = l.info;
   GProp_GProps props;
   BRepGProp::VolumeProperties(s, props, 1e-6);
   info.volume = props.Mass();
+  const gp_Pnt c = props.CentreOfMass();
+  l.centroid = Vec3(c.X(), c.Y(), c.Z());
   Bnd_Box rough;
   BRepBndLib::Add(s, rough, false);
   if (!rough.IsVoid()) {
@@ -252,6 +257,23 @@ std::size_t mesh_whole_body(Lowered& l, const std::vector<Body>& bodies, std::si
   l.info.mesh_error = late[0].surface_error;
   l.info.mesh_reason = late[0].reason;
   return late[0].mesh.triangles.size();
+}
+
+// True when the faces of `brep`, the exact BRep of `body`, lie on the model's surface within
+// three triangulation deflections of 1e-3 of its size (the deflection measure() triangulates
+// with, so the triangulation is made once); else false, with where they stray in `where`.
+bool on_model(const TopoDS_Shape& brep, const Body& body, std::string& where) {
+  Bnd_Box box;
+  BRepBndLib::Add(brep, box, false);
+  if (box.IsVoid()) return true;
+  const double deflection = 1e-3 * std::sqrt(box.SquareExtent());
+  Vec3 at = Vec3::Zero();
+  const double off = step::surface_deviation(brep, body.shape, deflection, &at);
+  if (off <= 3 * deflection) return true;
+  where = std::isfinite(off) ? fmt(off) + " mm off the model's surface at (" + fmt(at.x()) + ", " +
+                                   fmt(at.y()) + ", " + fmt(at.z()) + ")"
+                             : "not checkable against the model";
+  return false;
 }
 
 std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOptions& o) {
@@ -288,10 +310,12 @@ std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOpt
     l.info.name = bodies[i].name;
     l.info.exact = l.info.triangles == 0 && l.info.mesh_reason.empty();
     if (bodies[i].material) l.info.color = bodies[i].material->color;
+    bool checked = false;  // BRepCheck-valid already (auto mode checks the exact BRep)
     try {
       l.shape = step::lower_exact(bodies[i].shape, worlds[i], subs[i]);
       // OCCT's booleans of helical sweeps (threads) sometimes give an invalid solid: in auto
       // mode that body is meshed too, like a node without an exact lowering.
+      checked = o.mode == BrepMode::Auto;
       if (o.mode == BrepMode::Auto && !BRepCheck_Analyzer(l.shape).IsValid()) {
         ShapeFix_Shape fix(l.shape);
         fix.Perform();
@@ -304,14 +328,35 @@ std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOpt
       if (o.mode == BrepMode::Auto && !TopExp_Explorer(l.shape, TopAbs_SOLID).More())
         throw Error(ErrorCode::Unsupported, "empty exact BRep",
                     "step: the exact BRep of body '" + bodies[i].name + "' is empty");
+      // ... or a valid solid of another shape (a swept face's intersection with a bore
+      // missed): the faces of an exact body must lie on the model's surface.
+      std::string where;
+      if (l.info.exact && !on_model(l.shape, bodies[i], where)) {
+        // OCCT's booleans miss intersections of swept faces in some layouts of their turns and
+        // not in others (sweeps of one turn each are right for nuts where one pipe of all turns
+        // lost the bore; one pipe is right for an M6 bolt): the other layout is tried.
+        const TopoDS_Shape again = step::lower_exact(bodies[i].shape, worlds[i], subs[i], 2, true);
+        if (BRepCheck_Analyzer(again).IsValid() && TopExp_Explorer(again, TopAbs_SOLID).More() &&
+            on_model(again, bodies[i], where)) {
+          l.shape = again;
+        } else if (o.mode == BrepMode::Auto) {
+          throw Error(ErrorCode::Unsupported, "exact BRep off the model",
+                      "step: the exact BRep of body '" + bodies[i].name + "' is " + where);
+        } else {
+          throw Error(ErrorCode::Evaluation, bodies[i].name,
+                      "step: the exact BRep of body '" + bodies[i].name + "' is " + where +
+                          "; try --step-mode mesh");
+        }
+      }
     } catch (const Error& e) {
       // A node the plan took for exact turned out not to be (a round whose operands do not
       // meet at right angles): in auto mode the whole body is meshed instead.
       if (e.code() != ErrorCode::Unsupported || o.mode != BrepMode::Auto) throw;
+      checked = false;
       used += mesh_whole_body(l, bodies, i, worlds[i], o,
                               o.face_budget > used ? o.face_budget - used : 1, e.where());
     }
-    if (!BRepCheck_Analyzer(l.shape).IsValid()) {
+    if (!checked && !BRepCheck_Analyzer(l.shape).IsValid()) {
       ShapeFix_Shape fix(l.shape);
       fix.Perform();
       l.shape = fix.Shape();
@@ -321,7 +366,7 @@ std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOpt
                         "' does not pass BRepCheck_Analyzer; try --step-mode mesh");
       }
     }
-    measure(l.shape, l.info);
+    measure(l);
     if (l.info.solids == 0) {
       throw Error(ErrorCode::Evaluation, bodies[i].name,
                   "step: body '" + bodies[i].name + "' is empty");
@@ -404,7 +449,7 @@ std::vector<std::pair<std::size_t, std::string>> verify_step(const std::filesyst
     } else {
       const TopoDS_Shape& s = it->second;
       GProp_GProps props;
-      BRepGProp::VolumeProperties(s, props, 1e-6);
+      BRepGProp::VolumeProperties(s, props, 1e-5);  // ample for a check to 5e-3
       std::size_t closed = 0;
       for (TopExp_Explorer e(s, TopAbs_SOLID); e.More(); e.Next()) {
         TopExp_Explorer shell(e.Current(), TopAbs_SHELL);
@@ -474,12 +519,13 @@ void write_file(const std::filesystem::path& file, const std::vector<Lowered>& l
     TDataStd_Name::Set(part, TCollection_ExtendedString(l.info.name.c_str(), true));
     // CAx-IF geometric validation properties, so that a receiving system can check what it
     // read: volume, surface area and centroid of each part.
-    GProp_GProps vp, ap;
-    BRepGProp::VolumeProperties(local, vp, 1e-6);
+    // (The volume and centroid are measure()'s, moved into the part's frame.)
+    GProp_GProps ap;
     BRepGProp::SurfaceProperties(local, ap, 1e-6);
-    XCAFDoc_Volume::Set(part, vp.Mass());
+    XCAFDoc_Volume::Set(part, l.info.volume);
     XCAFDoc_Area::Set(part, ap.Mass());
-    XCAFDoc_Centroid::Set(part, vp.CentreOfMass());
+    XCAFDoc_Centroid::Set(
+        part, gp_Pnt(l.centroid.x(), l.centroid.y(), l.centroid.z()).Transformed(place.Inverted()));
     if (ap242 && bodies[i].material) {
       // The material as a product property (MATERIAL_DESIGNATION with its density in g/cm3).
       const parts::Material& m = *bodies[i].material;
@@ -604,7 +650,7 @@ StepReport write_step(const std::filesystem::path& path, const std::vector<Body>
           mesh_whole_body(l, bodies, i, world, options.brep, options.brep.face_budget,
                           "its exact BRep does not survive STEP");
         }
-        measure(l.shape, l.info);
+        measure(l);
       }
     }
     for (Lowered& l : lowered) report.bodies.push_back(std::move(l.info));
