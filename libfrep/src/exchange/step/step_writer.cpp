@@ -350,11 +350,14 @@ std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOpt
       }
     } catch (const Error& e) {
       // A node the plan took for exact turned out not to be (a round whose operands do not
-      // meet at right angles): in auto mode the whole body is meshed instead.
-      if (e.code() != ErrorCode::Unsupported || o.mode != BrepMode::Auto) throw;
+      // meet at right angles), or an OCCT operation failed on it (a fuse of an M24 screw's
+      // thread): in auto mode the whole body is meshed instead.
+      const bool occt_failed = e.code() == ErrorCode::Evaluation;
+      if ((e.code() != ErrorCode::Unsupported && !occt_failed) || o.mode != BrepMode::Auto) throw;
       checked = false;
-      used += mesh_whole_body(l, bodies, i, worlds[i], o,
-                              o.face_budget > used ? o.face_budget - used : 1, e.where());
+      used += mesh_whole_body(
+          l, bodies, i, worlds[i], o, o.face_budget > used ? o.face_budget - used : 1,
+          occt_failed ? std::string("OCCT failed on the exact BRep") : e.where());
     }
     if (!checked && !BRepCheck_Analyzer(l.shape).IsValid()) {
       ShapeFix_Shape fix(l.shape);
