@@ -62,6 +62,7 @@ add_library(frep_mesh
   src/mesh/tri_mesh.cpp
   src/mesh/mesher.cpp
   src/mesh/sharpen.cpp
+  src/mesh/sharpen_repair.cpp
   src/mesh/openmesh_bridge.cpp
   src/mesh/triangle_grid.cpp
   src/mesh/boundary_smoothing.cpp

@@ -59,10 +59,6 @@ TEST(mesh_to_tolerance, sphere_within_a_hundredth_in_few_triangles) {
 }
 
 TEST(mesh_to_tolerance, rotated_cube_keeps_its_corners_in_few_triangles) {
-  GTEST_SKIP() << "open point of issue 15: the certified mesh leaves about 1 % of a rotated "
-                  "cube's crease triangles unsharpened (0.37 cell off the crease), an error "
-                  "that falls only linearly with the cell; mesh_to_tolerance() reports it "
-                  "(met = false, 0.14 mm at 0.01) instead of meeting it";
   const double a = 10, tol = 0.01;
   const Vec3 axis = Vec3(1, 2, 3).normalized();
   const double angle = 27;

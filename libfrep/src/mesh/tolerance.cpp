@@ -21,6 +21,7 @@
 #include "frep/mesh/validate.hpp"
 #include "memory_refusal.hpp"
 #include "parallel_for.hpp"
+#include "sharpen_repair.hpp"
 #include "triangle_samples.hpp"
 
 namespace frep::mesh {
@@ -77,11 +78,12 @@ unsigned thread_count(int threads) {
 struct Deviation {
   double max = 0;
   std::size_t triangles_over = 0;
+  std::vector<std::uint32_t> over;  // those triangles, when asked for
 };
 
 Deviation measure(const std::shared_ptr<const field::Tape>& tape, const TriMesh& m,
                   const Box3& region, unsigned threads, const std::atomic<bool>* cancel,
-                  double over = HUGE_VAL) {
+                  double over = HUGE_VAL, bool list_over = false) {
   const std::size_t chunks = (m.triangles.size() + kChunk - 1) / kChunk;
   threads = unsigned(std::clamp<std::size_t>(chunks, 1, threads));
   std::vector<FieldDistance> distance;
@@ -103,6 +105,7 @@ Deviation measure(const std::shared_ptr<const field::Tape>& tape, const TriMesh&
               a, b, e, [&](const Vec3& q) { w = std::max(w, distance[t](q)); }, kMeasureLattice);
           d.max = std::max(d.max, w);
           d.triangles_over += w > over;
+          if (list_over && w > over) d.over.push_back(std::uint32_t(i));
         }
       },
       [](std::size_t) {});
@@ -110,7 +113,9 @@ Deviation measure(const std::shared_ptr<const field::Tape>& tape, const TriMesh&
   for (const Deviation& d : part) {
     all.max = std::max(all.max, d.max);
     all.triangles_over += d.triangles_over;
+    all.over.insert(all.over.end(), d.over.begin(), d.over.end());
   }
+  std::sort(all.over.begin(), all.over.end());
   return all;
 }
 
@@ -172,6 +177,9 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
   uniform.tolerance = 0;
   // The decimation holds the mesh in OpenMesh: counted before anything is allocated.
   uniform.extra_bytes_per_triangle += kDecimateBytesPerTriangle;
+  // Crease and corner triangles the sharpening pass left as chamfers get vertices on the
+  // feature (clipped meshes keep theirs: their caps are not the field's surface).
+  const bool repairable = options.sharp_features && options.region.is_empty();
   TriMesh mesh;
   double dev = HUGE_VAL, cell = 0;
   int passes = 0, thin_retries = 0;
@@ -205,8 +213,14 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
       --passes;
       continue;
     }
-    const Deviation d =
-        measure(tape, next, options.region, threads, options.cancel, kUniformShare * tolerance);
+    Deviation d = measure(tape, next, options.region, threads, options.cancel,
+                          kUniformShare * tolerance, repairable);
+    if (repairable && !d.over.empty()) {
+      detail::repair_creases(
+          next, d.over, tape,
+          {.limit = kUniformShare * tolerance, .h = h, .cancel = options.cancel});
+      d = measure(tape, next, options.region, threads, options.cancel, kUniformShare * tolerance);
+    }
     mesh = std::move(next);
     dev = d.max;
     cell = h;
@@ -258,7 +272,27 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
     }
   }
   progress(0.95);
-  const double final_dev = measure(tape, mesh, options.region, threads, options.cancel).max;
+  Deviation final_dev =
+      measure(tape, mesh, options.region, threads, options.cancel, tolerance, repairable);
+  // Decimation leaves other neighbours around what the certified mesh's repair could not mend
+  // (a vertex just off a crease, next to crease vertices): mended again there, kept if valid.
+  if (repairable && !final_dev.over.empty()) {
+    TriMesh mended = mesh;
+    double longest = cell;
+    for (const Triangle& t : mesh.triangles) {
+      const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+      longest =
+          std::max(longest, (a.cwiseMax(b).cwiseMax(c) - a.cwiseMin(b).cwiseMin(c)).maxCoeff());
+    }
+    detail::repair_creases(
+        mended, final_dev.over, tape,
+        {.limit = 0.9 * tolerance, .h = cell, .index_cell = longest, .cancel = options.cancel});
+    const Deviation d = measure(tape, mended, options.region, threads, options.cancel);
+    if (d.max < final_dev.max && valid(mended)) {
+      mesh = std::move(mended);
+      final_dev = d;
+    }
+  }
   progress(1.0);
   if (stats) {
     stats->tolerance = tolerance;
@@ -266,8 +300,8 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
     stats->passes = passes;
     stats->uniform_triangles = uniform_triangles;
     stats->triangles = mesh.triangles.size();
-    stats->max_deviation = final_dev;
-    stats->met = final_dev <= tolerance;
+    stats->max_deviation = final_dev.max;
+    stats->met = final_dev.max <= tolerance;
   }
   return mesh;
 }
