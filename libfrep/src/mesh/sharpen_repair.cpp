@@ -47,6 +47,10 @@ constexpr double kMinHeight = 1e-5;
 constexpr double kOnSurface = 0.05;
 // Newton steps pushing a sample onto the surface.
 constexpr int kNewtonSteps = 3;
+// A vertex further from the surface than this fraction of the limit is moved onto it first.
+constexpr double kOffVertex = 0.25;
+// Lattice the deviation of a triangle is judged on (1/6 of its edges).
+constexpr int kLattice = 6;
 // Samples along an edge for the planes there.
 constexpr int kEdgeSamples = 8;
 
@@ -108,16 +112,19 @@ class Repairer {
     const double d = g > 0 ? std::abs(vg.value) / g : (vg.value == 0 ? 0.0 : HUGE_VAL);
     return std::isnan(d) ? HUGE_VAL : d;
   }
+  // On the lattice of sixths, as mesh_to_tolerance() measures: between a crease and a
+  // curved face the error can peak between the quarters.
   double deviation(const Points& p) {
     double w = 0;
-    for_each_triangle_sample(p[0], p[1], p[2],
-                             [&](const Vec3& q) { w = std::max(w, distance(q)); });
+    for_each_triangle_sample(
+        p[0], p[1], p[2], [&](const Vec3& q) { w = std::max(w, distance(q)); }, kLattice);
     return w;
   }
   double deviation(std::uint32_t t) { return deviation(points(m_.triangles[t])); }
   double edge_deviation(const Vec3& a, const Vec3& b) {
     double w = 0;
-    for (int i = 1; i < 4; ++i) w = std::max(w, distance(a + (b - a) * (i / 4.0)));
+    for (int i = 1; i < kLattice; ++i)
+      w = std::max(w, distance(a + (b - a) * (double(i) / kLattice)));
     return w;
   }
 
@@ -176,10 +183,12 @@ class Repairer {
     Vec3 x = centre;
     int rank = 0;
     Vec3 free_dir = Vec3::Zero();
+    // Eigenvalues ascend: along an edge the least constrained direction stays free (a
+    // curved crease's spread of normals is no corner).
     for (int i = 0; i < 3; ++i) {
       const double lambda = es.eigenvalues()(i);
       const Vec3 e = es.eigenvectors().col(i);
-      if (lambda > 0.01 * top) {
+      if (lambda > 0.01 * top && !(edge_a && i == 0)) {
         x += e * (e.dot(atb) / lambda);
         ++rank;
       } else {
@@ -201,13 +210,26 @@ class Repairer {
         x += free_dir * (free_dir.dot(q - x) / dd);
       }
     }
-    if (!x.allFinite() || (x - centre).norm() > reach) return std::nullopt;
-    if (distance(x) > kOnSurface * o_.limit) return std::nullopt;
+    if (!x.allFinite()) return std::nullopt;
+    // Tangent planes of a curved face meet off it (outside a convex rim by about the sagitta
+    // of the samples' spread): Newton steps bring the point onto the surface, along the
+    // crease's normal where the face that is further dominates.
+    if (distance(x) > kOnSurface * o_.limit) {
+      const auto on = onto_surface(x);
+      if (!on) return std::nullopt;
+      x = on->first;
+    }
+    if ((x - centre).norm() > reach || distance(x) > kOnSurface * o_.limit) return std::nullopt;
     return x;
   }
 
   bool repair(std::uint32_t t) {
     const Triangle tri = m_.triangles[t];
+    // A corner off the surface (a sharpening apex within its own bound, coarser than the
+    // tolerance) moves onto it first: no split can bring its triangles closer than it is.
+    for (int c = 0; c < 3; ++c)
+      if (distance(m_.vertices[tri[c]]) > kOffVertex * o_.limit && move_vertex(t, tri[c], 1))
+        return true;
     // The worst edge first: a chamfer's crossing edges are worse than its inner points.
     std::array<std::pair<double, int>, 3> edges;
     for (int e = 0; e < 3; ++e)
@@ -218,10 +240,14 @@ class Repairer {
       if (flip_edge(t, tri[e], tri[(e + 1) % 3]) || split_edge(t, tri[e], tri[(e + 1) % 3]))
         return true;
     }
-    if (split_face(t)) return true;
+    if (split_face(t, 3)) return true;
+    // An edge within the limit on one face, beside a curved crease the triangle strays from
+    // inside (the chord of a rim): split at the crease over it.
+    for (const auto& [dev, e] : edges)
+      if (dev <= o_.limit && split_edge(t, tri[e], tri[(e + 1) % 3], true)) return true;
     // A corner next to the crease makes splits slivers: it moves onto the crease instead.
     for (int c = 0; c < 3; ++c)
-      if (move_vertex(t, tri[c])) return true;
+      if (move_vertex(t, tri[c], 2)) return true;
     // A corner that would land on a crease vertex (a sliver then) joins it.
     for (int c = 0; c < 3; ++c)
       if (collapse_vertex(t, tri[c], false)) return true;
@@ -236,7 +262,9 @@ class Repairer {
           return true;
       }
     }
-    return false;
+    // Last, a split at the crease point nearest its middle: a triangle from a curved crease
+    // to a face whose error peaks inside, between crease and face.
+    return split_face(t, 2);
   }
 
   // The other corners of the triangles `around` a vertex v, sorted.
@@ -329,9 +357,9 @@ class Repairer {
     return {};
   }
 
-  // Moves vertex v of triangle t onto the feature its triangles' planes meet in, by at most a
-  // quarter of a cell.
-  bool move_vertex(std::uint32_t t, std::uint32_t v) {
+  // Moves vertex v of triangle t onto the feature its triangles' planes meet in (at least
+  // `min_rank` planes: 1 is onto the surface, 2 onto a crease), by at most a quarter of a cell.
+  bool move_vertex(std::uint32_t t, std::uint32_t v, int min_rank) {
     const std::vector<std::uint32_t> around = ring(t, v);
     if (around.size() < 3) return false;
     const Vec3 was = m_.vertices[v];
@@ -341,7 +369,7 @@ class Repairer {
       const Vec3 mid = (p[0] + p[1] + p[2]) / 3;
       samples.push_back(was + (mid - was) * 0.5);
     }
-    const auto x = feature_point(samples, was, 0.25 * o_.h, 2);
+    const auto x = feature_point(samples, was, 0.25 * o_.h, min_rank);
     if (!x || (*x - was).norm() < 1e-9 * o_.h) return false;
     double before = 0;
     for (std::uint32_t f : around) before = std::max(before, deviation(f));
@@ -401,8 +429,9 @@ class Repairer {
     return true;
   }
 
-  // Splits edge a -> b of triangle t (and its twin) at the crease point nearest it.
-  bool split_edge(std::uint32_t t, std::uint32_t a, std::uint32_t b) {
+  // Splits edge a -> b of triangle t (and its twin) at the crease point nearest it; `wide`
+  // takes the planes a little into both triangles too (an edge lying on one face of a crease).
+  bool split_edge(std::uint32_t t, std::uint32_t a, std::uint32_t b, bool wide = false) {
     const auto twin_it = owner_.find(edge_key(b, a));
     if (twin_it == owner_.end() || !alive_[twin_it->second]) return false;
     const std::uint32_t u = twin_it->second;
@@ -410,8 +439,14 @@ class Repairer {
     if (c == kDead || d == kDead) return false;
     const Vec3 &pa = m_.vertices[a], &pb = m_.vertices[b];
     std::vector<Vec3> samples;
-    for (int i = 0; i < kEdgeSamples; ++i)
-      samples.push_back(pa + (pb - pa) * ((i + 0.5) / kEdgeSamples));
+    for (int i = 0; i < kEdgeSamples; ++i) {
+      const Vec3 s = pa + (pb - pa) * ((i + 0.5) / kEdgeSamples);
+      samples.push_back(s);
+      if (wide) {
+        samples.push_back(s + (m_.vertices[c] - s) * 0.1);
+        samples.push_back(s + (m_.vertices[d] - s) * 0.1);
+      }
+    }
     const double len = (pb - pa).norm();
     const auto x = feature_point(samples, (pa + pb) / 2, std::min(len, o_.h), 1, &pa, &pb);
     if (!x) return false;
@@ -424,14 +459,15 @@ class Repairer {
   }
 
   // Splits triangle t at the feature point of its samples (a corner it cuts off).
-  bool split_face(std::uint32_t t) {
+  bool split_face(std::uint32_t t, int min_rank) {
     const Triangle tri = m_.triangles[t];
     const Points q = points(tri);
     std::vector<Vec3> samples;
     for_each_triangle_sample(q[0], q[1], q[2], [&](const Vec3& s) { samples.push_back(s); });
     const double longest =
         std::max({(q[1] - q[0]).norm(), (q[2] - q[1]).norm(), (q[0] - q[2]).norm()});
-    const auto x = feature_point(samples, (q[0] + q[1] + q[2]) / 3, std::min(longest, o_.h), 3);
+    const auto x =
+        feature_point(samples, (q[0] + q[1] + q[2]) / 3, std::min(longest, o_.h), min_rank);
     if (!x) return false;
     const auto p = std::uint32_t(m_.vertices.size());
     const std::vector<Triangle> fresh{

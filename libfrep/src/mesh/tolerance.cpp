@@ -287,8 +287,10 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
     detail::repair_creases(
         mended, final_dev.over, tape,
         {.limit = 0.9 * tolerance, .h = cell, .index_cell = longest, .cancel = options.cancel});
-    const Deviation d = measure(tape, mended, options.region, threads, options.cancel);
-    if (d.max < final_dev.max && valid(mended)) {
+    const Deviation d = measure(tape, mended, options.region, threads, options.cancel, tolerance);
+    const bool better = d.max < final_dev.max ||
+                        (d.max <= final_dev.max && d.triangles_over < final_dev.triangles_over);
+    if (better && valid(mended)) {
       mesh = std::move(mended);
       final_dev = d;
     }
