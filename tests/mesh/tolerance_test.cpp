@@ -88,6 +88,35 @@ TEST(mesh_to_tolerance, rotated_cube_keeps_its_corners_in_few_triangles) {
   }
 }
 
+TEST(mesh_to_tolerance, rotated_cylinder_keeps_its_rims_within_the_tolerance) {
+  // Curved creases: the rims, where tangent planes meet off the circle and the sharpening
+  // pass's apexes may lie further than a hundredth from it.
+  const double r = 5, len = 10, tol = 0.01;
+  const Vec3 axis = Vec3(1, 2, 3).normalized();
+  const double angle = 27;
+  ToleranceStats st;
+  const TriMesh m =
+      mesh_to_tolerance(model::rotate(model::cylinder(r, len), axis, angle), tol, {}, &st);
+  EXPECT_TRUE(validate(m).valid()) << validate(m).summary();
+  EXPECT_TRUE(validate(test::rounded_to_float(m)).valid());
+  const double th = angle * std::numbers::pi / 180;
+  Eigen::Matrix3d k;
+  k << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
+  const Eigen::Matrix3d rot =
+      Eigen::Matrix3d::Identity() + std::sin(th) * k + (1 - std::cos(th)) * k * k;
+  // Distance to the finite cylinder in its own frame (radial and axial excess).
+  const auto distance = [&](const Vec3& p) {
+    const Vec3 q = rot.transpose() * p;
+    const double dr = std::hypot(q.x(), q.y()) - r, dz = std::max(-q.z(), q.z() - len);
+    const double outside = std::hypot(std::max(dr, 0.0), std::max(dz, 0.0));
+    return std::abs(outside > 0 ? outside : std::max(dr, dz));
+  };
+  EXPECT_LE(worst_distance(m, distance), tol);
+  EXPECT_TRUE(st.met);
+  // Flat caps and a side sized to the tolerance: far below the certified mesh.
+  EXPECT_LT(m.triangles.size(), 1000u);
+}
+
 TEST(mesh_to_tolerance, two_spheres_a_tenth_apart_stay_two_bodies) {
   // Issue 15: a gap of 0.1 mm is 5 tolerances wide at 0.02 and must not close.
   const model::Shape two = model::unite({model::translate(model::sphere(5), Vec3(-5.05, 0, 0)),

@@ -215,7 +215,11 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
     }
     Deviation d = measure(tape, next, options.region, threads, options.cancel,
                           kUniformShare * tolerance, repairable);
-    if (repairable && !d.over.empty()) {
+    // Few triangles over: creases the mesher could not sharpen, whose error falls only
+    // linearly with the cell; a finer mesh everywhere would not pay. Those are repaired; many
+    // over ask for a finer cell first, and are repaired on the last pass.
+    const bool local = double(d.triangles_over) < kLocalFraction * double(next.triangles.size());
+    if (repairable && (local || passes + 1 == kMaxPasses) && !d.over.empty()) {
       detail::repair_creases(
           next, d.over, tape,
           {.limit = kUniformShare * tolerance, .h = h, .cancel = options.cancel});
@@ -228,10 +232,7 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
       ++passes;
       break;
     }
-    // Few triangles over: creases the mesher could not sharpen, whose error falls only
-    // linearly with the cell; a finer mesh everywhere would not pay.
-    if (passes + 1 == kMaxPasses ||
-        double(d.triangles_over) < kLocalFraction * double(mesh.triangles.size())) {
+    if (passes + 1 == kMaxPasses || local) {
       ++passes;
       break;
     }
@@ -276,21 +277,28 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
       measure(tape, mesh, options.region, threads, options.cancel, tolerance, repairable);
   // Decimation leaves other neighbours around what the certified mesh's repair could not mend
   // (a vertex just off a crease, next to crease vertices): mended again there, kept if valid.
-  if (repairable && !final_dev.over.empty()) {
+  // Only a few strays are mended (a tiny mesh may have them all over), and the index's cells
+  // follow the decimated triangles' size: twice the median extent, at least the cell.
+  if (repairable && !final_dev.over.empty() &&
+      double(final_dev.over.size()) <=
+          std::max(64.0, kLocalFraction * double(mesh.triangles.size()))) {
     TriMesh mended = mesh;
-    double longest = cell;
+    std::vector<double> extent;
+    extent.reserve(mesh.triangles.size());
     for (const Triangle& t : mesh.triangles) {
       const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-      longest =
-          std::max(longest, (a.cwiseMax(b).cwiseMax(c) - a.cwiseMin(b).cwiseMin(c)).maxCoeff());
+      extent.push_back((a.cwiseMax(b).cwiseMax(c) - a.cwiseMin(b).cwiseMin(c)).maxCoeff());
     }
+    std::nth_element(extent.begin(), extent.begin() + std::ptrdiff_t(extent.size() / 2),
+                     extent.end());
+    const double index_cell = std::max(cell, 2 * extent[extent.size() / 2]);
     detail::repair_creases(
         mended, final_dev.over, tape,
-        {.limit = 0.9 * tolerance, .h = cell, .index_cell = longest, .cancel = options.cancel});
+        {.limit = 0.9 * tolerance, .h = cell, .index_cell = index_cell, .cancel = options.cancel});
     const Deviation d = measure(tape, mended, options.region, threads, options.cancel, tolerance);
     const bool better = d.max < final_dev.max ||
                         (d.max <= final_dev.max && d.triangles_over < final_dev.triangles_over);
-    if (better && valid(mended)) {
+    if (better && mended.triangles.size() <= uniform_triangles && valid(mended)) {
       mesh = std::move(mended);
       final_dev = d;
     }
