@@ -21,17 +21,18 @@
 namespace frep::mesh {
 namespace {
 
-// Barycentric points of every triangle (corners, edge thirds and midpoints, centroid): denser
-// than the samples mesh_to_tolerance() checks, so a triangle that strays between its own
-// samples shows.
+// Barycentric points of every triangle, the lattice of thirtieths: denser than the samples
+// mesh_to_tolerance() checks and measures (quarters, sixths, tenths) and holding them all, so a
+// triangle that strays between its own samples shows.
 template <class Distance>
 double worst_distance(const TriMesh& m, Distance&& distance) {
+  constexpr int n = 30;
   double worst = 0;
   for (const Triangle& t : m.triangles) {
     const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
-    for (int i = 0; i <= 6; ++i)
-      for (int j = 0; i + j <= 6; ++j) {
-        const double u = i / 6.0, v = j / 6.0;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const double u = double(i) / n, v = double(j) / n;
         worst = std::max(worst, distance(Vec3(a + u * (b - a) + v * (c - a))));
       }
   }
@@ -51,8 +52,10 @@ TEST(mesh_to_tolerance, sphere_within_a_hundredth_in_few_triangles) {
   EXPECT_LE(m.triangles.size(), 15000u);
   EXPECT_LT(m.triangles.size(), st.uniform_triangles / 2) << "no coarsening happened";
   EXPECT_TRUE(st.met);
-  // The stats' measure is this one: the field of a sphere is its distance.
-  EXPECT_NEAR(st.max_deviation, dev, 1e-9);
+  // The stats' measure is this one on a sparser lattice (the field of a sphere is its
+  // distance): never more, and close.
+  EXPECT_LE(st.max_deviation, dev + 1e-12);
+  EXPECT_GE(st.max_deviation, 0.9 * dev);
   // A solid within t of the surface differs in volume by at most t times its area.
   EXPECT_NEAR(mass_properties(m).volume, 4 * std::numbers::pi * r * r * r / 3,
               tol * 4 * std::numbers::pi * r * r);

@@ -11,12 +11,18 @@
 // of the edge (or triangle) pushed onto the surface by Newton steps, so each face that the
 // samples reach contributes its own plane; the point nearest the edge's midpoint (a QEF solve
 // that leaves the directions the planes barely constrain alone) is the crease point nearest
-// the edge, or the corner.
+// the edge, or the corner (then Newton steps onto the surface, for a curved face). Around
+// that: an edge between two crease vertices is flipped when that is closer, a vertex off the
+// surface or just beside a crease moves onto it, and one that would land on a crease vertex
+// (a sliver then) is collapsed into it.
 //
 // Topology: an edge split replaces the two triangles on the edge by four around a new vertex,
-// a face split one triangle by three; both keep the surrounding boundary, so the mesh stays
-// closed and manifold. Geometry: every new triangle is tested against every live triangle near
-// it with the exact test validate() uses, as computed and rounded to float.
+// a face split one triangle by three, a flip two by two (only when the new edge is not there
+// yet), a collapse only under the link condition (the two ends share exactly the two opposite
+// corners); so the mesh stays closed and manifold. Geometry: every changed triangle is well
+// shaped, faces the surface's way and is tested against every live triangle near it with the
+// exact test validate() uses, as computed and rounded to float. No edit makes its triangles
+// further from the surface.
 #include "sharpen_repair.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -49,8 +55,9 @@ constexpr double kOnSurface = 0.05;
 constexpr int kNewtonSteps = 3;
 // A vertex further from the surface than this fraction of the limit is moved onto it first.
 constexpr double kOffVertex = 0.25;
-// Lattice the deviation of a triangle is judged on (1/6 of its edges).
-constexpr int kLattice = 6;
+// Lattice the deviation of a triangle is judged on (1/10 of its edges: finer than the
+// sixths mesh_to_tolerance() measures on, and holding the fifths and halves).
+constexpr int kLattice = 10;
 // Samples along an edge for the planes there.
 constexpr int kEdgeSamples = 8;
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Crease repair for tolerance meshing: triangles the sharpening pass left off a crease or a
-// corner (a chamfer across it) get vertices on the feature, by edge and face splits, each
-// checked exactly like the sharpening pass's edits. Private to the mesh layer.
+// corner (a chamfer across it) get vertices on the feature, by edge and face splits, flips,
+// vertex moves and collapses, each checked exactly like the sharpening pass's edits. Private
+// to the mesh layer.
 #pragma once
 
 #include <atomic>
@@ -40,13 +41,15 @@ struct CreaseRepairStats {
   std::size_t left = 0;          ///< triangles still over the limit afterwards
 };
 
-/// Splits the triangles `bad` of `mesh` (indices; those over options.limit) at points of the
-/// surface that fit the tangent planes found around them (a crease line, a corner), until they
-/// are within the limit or no split is allowed. A split is made only when its new vertex lies
-/// on the surface, its triangles are well shaped, face the old triangles' way and meet no other
-/// triangle (exactly, as computed and rounded to float), so a closed, manifold mesh free of
-/// self-intersections stays so. Dead triangles and unused vertices are removed at the end;
-/// the other vertices keep their indices' order.
+/// Edits the triangles `bad` of `mesh` (indices; those over options.limit) and the ones the
+/// edits make, for at most options.rounds rounds: splits at points of the surface that fit the
+/// tangent planes found around them (a crease line, a corner), flips, and moves or collapses
+/// of vertices beside a crease. An edit is made only when its new vertex lies on the surface,
+/// its triangles are well shaped, face the surface's way, are no further from it than before
+/// and meet no other triangle (exactly, as computed and rounded to float), so a closed,
+/// manifold mesh free of self-intersections stays so. Throws Error(Cancelled) on a cancel. Dead
+/// triangles and unused vertices are removed at the end; the other vertices keep their indices'
+/// order.
 CreaseRepairStats repair_creases(TriMesh& mesh, const std::vector<std::uint32_t>& bad,
                                  const std::shared_ptr<const field::Tape>& tape,
                                  const CreaseRepairOptions& options);

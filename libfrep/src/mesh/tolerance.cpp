@@ -41,9 +41,12 @@ constexpr double kCoarsestCell = 1.0 / 40;
 constexpr int kThinRetries = 3;
 // Decimations tried, each within half the bound of the last, before the certified mesh is kept.
 constexpr int kDecimationAttempts = 3;
-// The measure's lattice (1/6 of the edges, 25 points a triangle) is finer than the one each
-// collapse is checked on (quarters), so what it reports is not only what the guard saw.
+// The certified mesh's measure (1/6 of the edges, 25 points a triangle) is finer than the
+// lattice each collapse is checked on (quarters), so what it reports is not only what the
+// guard saw. The output's (1/10, 63 points; the output is small) holds the fifths and halves
+// too: a triangle from a crease to a curved face, as repairs make, can peak between sixths.
 constexpr int kMeasureLattice = 6;
+constexpr int kOutputLattice = 10;
 // Triangles per chunk of the parallel measure.
 constexpr std::size_t kChunk = 2048;
 
@@ -83,7 +86,7 @@ struct Deviation {
 
 Deviation measure(const std::shared_ptr<const field::Tape>& tape, const TriMesh& m,
                   const Box3& region, unsigned threads, const std::atomic<bool>* cancel,
-                  double over = HUGE_VAL, bool list_over = false) {
+                  double over = HUGE_VAL, bool list_over = false, int lattice = kMeasureLattice) {
   const std::size_t chunks = (m.triangles.size() + kChunk - 1) / kChunk;
   threads = unsigned(std::clamp<std::size_t>(chunks, 1, threads));
   std::vector<FieldDistance> distance;
@@ -102,7 +105,7 @@ Deviation measure(const std::shared_ptr<const field::Tape>& tape, const TriMesh&
           // The first corner only: in a closed mesh every vertex is some triangle's first.
           double w = distance[t](a);
           detail::for_each_triangle_sample(
-              a, b, e, [&](const Vec3& q) { w = std::max(w, distance[t](q)); }, kMeasureLattice);
+              a, b, e, [&](const Vec3& q) { w = std::max(w, distance[t](q)); }, lattice);
           d.max = std::max(d.max, w);
           d.triangles_over += w > over;
           if (list_over && w > over) d.over.push_back(std::uint32_t(i));
@@ -146,7 +149,9 @@ void check_tolerance(double tolerance, const Box3& bounds, const char* owner) {
 
 double max_deviation(const model::Shape& shape, const TriMesh& mesh, const Box3& region,
                      int threads) {
-  return measure(field::compile(shape), mesh, region, thread_count(threads), nullptr).max;
+  return measure(field::compile(shape), mesh, region, thread_count(threads), nullptr, HUGE_VAL,
+                 false, kOutputLattice)
+      .max;
 }
 
 TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const MeshOptions& options,
@@ -273,8 +278,8 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
     }
   }
   progress(0.95);
-  Deviation final_dev =
-      measure(tape, mesh, options.region, threads, options.cancel, tolerance, repairable);
+  Deviation final_dev = measure(tape, mesh, options.region, threads, options.cancel, tolerance,
+                                repairable, kOutputLattice);
   // Decimation leaves other neighbours around what the certified mesh's repair could not mend
   // (a vertex just off a crease, next to crease vertices): mended again there, kept if valid.
   // Only a few strays are mended (a tiny mesh may have them all over), and the index's cells
@@ -295,7 +300,8 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
     detail::repair_creases(
         mended, final_dev.over, tape,
         {.limit = 0.9 * tolerance, .h = cell, .index_cell = index_cell, .cancel = options.cancel});
-    const Deviation d = measure(tape, mended, options.region, threads, options.cancel, tolerance);
+    const Deviation d = measure(tape, mended, options.region, threads, options.cancel, tolerance,
+                                false, kOutputLattice);
     const bool better = d.max < final_dev.max ||
                         (d.max <= final_dev.max && d.triangles_over < final_dev.triangles_over);
     if (better && mended.triangles.size() <= uniform_triangles && valid(mended)) {

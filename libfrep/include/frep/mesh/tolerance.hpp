@@ -27,7 +27,7 @@ struct ToleranceStats {
   std::size_t uniform_triangles = 0;  ///< triangles of that mesh
   std::size_t triangles = 0;          ///< triangles of the output
   /// Largest |F| / |grad F| (or distance to the region's faces, for a clipped mesh) at the
-  /// vertices and the points of the lattice of sixths of every output triangle.
+  /// vertices and the points of the lattice of tenths of every output triangle.
   double max_deviation = 0;
   /// max_deviation <= tolerance. False only when even the finest cell tried did not get
   /// within it (a field whose |F| / |grad F| is not a distance near its creases).
@@ -49,7 +49,7 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance,
                           const MeshOptions& options = {}, ToleranceStats* stats = nullptr);
 
 /// The deviation measure of ToleranceStats::max_deviation, for tests and front ends: the
-/// largest |F| / |grad F| at the vertices and the lattice of sixths of `mesh`'s triangles
+/// largest |F| / |grad F| at the vertices and the lattice of tenths of `mesh`'s triangles
 /// (points outside `region`, when it is not empty, count by their distance to its faces).
 double max_deviation(const model::Shape& shape, const TriMesh& mesh,
                      const Box3& region = Box3::empty(), int threads = 0);
