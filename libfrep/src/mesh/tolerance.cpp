@@ -185,7 +185,7 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
   // Crease and corner triangles the sharpening pass left as chamfers get vertices on the
   // feature (clipped meshes keep theirs: their caps are not the field's surface).
   const bool repairable = options.sharp_features && options.region.is_empty();
-  TriMesh mesh;
+  TriMesh mesh, unrepaired;
   double dev = HUGE_VAL, cell = 0;
   int passes = 0, thin_retries = 0;
   for (; passes < kMaxPasses; ++passes) {
@@ -221,10 +221,15 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
     Deviation d = measure(tape, next, options.region, threads, options.cancel,
                           kUniformShare * tolerance, repairable);
     // Few triangles over: creases the mesher could not sharpen, whose error falls only
-    // linearly with the cell; a finer mesh everywhere would not pay. Those are repaired; many
-    // over ask for a finer cell first, and are repaired on the last pass.
+    // linearly with the cell; a finer mesh everywhere would not pay. Only those are repaired:
+    // many over are not creases (a field far from a distance, a thin part), and repairs there
+    // cost more than they mend (the bearing: 10x the time for the same deviation).
     const bool local = double(d.triangles_over) < kLocalFraction * double(next.triangles.size());
-    if (repairable && (local || passes + 1 == kMaxPasses) && !d.over.empty()) {
+    unrepaired = TriMesh();
+    if (repairable && local && !d.over.empty()) {
+      // Kept: a repaired mesh whose every decimation fails the whole check is decimated
+      // unrepaired instead.
+      unrepaired = next;
       detail::repair_creases(
           next, d.over, tape,
           {.limit = kUniformShare * tolerance, .h = h, .cancel = options.cancel});
@@ -264,19 +269,25 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
       for (int i = 0; i < 3; ++i) v[i] = double(float(v[i]));
     return validate(f).valid();
   };
-  for (int attempt = 0; attempt < kDecimationAttempts; ++attempt) {
-    // 10 % spare for the points between the samples a collapse checks: the error of a flat
-    // triangle over a smooth surface is quadratic, largest near the centroid, which is checked.
-    // A mesh over the tolerance in places (met = false) is coarsened elsewhere: a collapse next
-    // to a triangle already over it changes that triangle and is refused.
-    d.max_error = 0.9 * tolerance / double(1 << attempt);
-    TriMesh trial = mesh;
-    decimate(trial, d);
-    if (valid(trial)) {
-      mesh = std::move(trial);
-      break;
+  bool decimated = false;
+  for (TriMesh* source : {&mesh, &unrepaired}) {
+    if (source->triangles.empty()) continue;
+    for (int attempt = 0; attempt < kDecimationAttempts && !decimated; ++attempt) {
+      // 10 % spare for the points between the samples a collapse checks: the error of a flat
+      // triangle over a smooth surface is quadratic, largest near the centroid, which is
+      // checked. A mesh over the tolerance in places (met = false) is coarsened elsewhere: a
+      // collapse next to a triangle already over it changes that triangle and is refused.
+      d.max_error = 0.9 * tolerance / double(1 << attempt);
+      TriMesh trial = *source;
+      decimate(trial, d);
+      if (valid(trial)) {
+        mesh = std::move(trial);
+        decimated = true;
+      }
     }
+    if (decimated) break;
   }
+  unrepaired = TriMesh();
   progress(0.95);
   Deviation final_dev = measure(tape, mesh, options.region, threads, options.cancel, tolerance,
                                 repairable, kOutputLattice);
