@@ -21,17 +21,18 @@
 namespace frep::mesh {
 namespace {
 
-// Barycentric points of every triangle (corners, edge thirds and midpoints, centroid): denser
-// than the samples mesh_to_tolerance() checks, so a triangle that strays between its own
-// samples shows.
+// Barycentric points of every triangle, the lattice of thirtieths: denser than the samples
+// mesh_to_tolerance() checks and measures (quarters, sixths, tenths) and holding them all, so a
+// triangle that strays between its own samples shows.
 template <class Distance>
 double worst_distance(const TriMesh& m, Distance&& distance) {
+  constexpr int n = 30;
   double worst = 0;
   for (const Triangle& t : m.triangles) {
     const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
-    for (int i = 0; i <= 6; ++i)
-      for (int j = 0; i + j <= 6; ++j) {
-        const double u = i / 6.0, v = j / 6.0;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const double u = double(i) / n, v = double(j) / n;
         worst = std::max(worst, distance(Vec3(a + u * (b - a) + v * (c - a))));
       }
   }
@@ -51,8 +52,10 @@ TEST(mesh_to_tolerance, sphere_within_a_hundredth_in_few_triangles) {
   EXPECT_LE(m.triangles.size(), 15000u);
   EXPECT_LT(m.triangles.size(), st.uniform_triangles / 2) << "no coarsening happened";
   EXPECT_TRUE(st.met);
-  // The stats' measure is this one: the field of a sphere is its distance.
-  EXPECT_NEAR(st.max_deviation, dev, 1e-9);
+  // The stats' measure is this one on a sparser lattice (the field of a sphere is its
+  // distance): never more, and close.
+  EXPECT_LE(st.max_deviation, dev + 1e-12);
+  EXPECT_GE(st.max_deviation, 0.9 * dev);
   // A solid within t of the surface differs in volume by at most t times its area.
   EXPECT_NEAR(mass_properties(m).volume, 4 * std::numbers::pi * r * r * r / 3,
               tol * 4 * std::numbers::pi * r * r);
@@ -86,10 +89,6 @@ TEST(mesh_to_tolerance, volume_is_not_biased_by_the_chords) {
 }
 
 TEST(mesh_to_tolerance, rotated_cube_keeps_its_corners_in_few_triangles) {
-  GTEST_SKIP() << "open point of issue 15: the certified mesh leaves about 1 % of a rotated "
-                  "cube's crease triangles unsharpened (0.37 cell off the crease), an error "
-                  "that falls only linearly with the cell; mesh_to_tolerance() reports it "
-                  "(met = false, 0.14 mm at 0.01) instead of meeting it";
   const double a = 10, tol = 0.01;
   const Vec3 axis = Vec3(1, 2, 3).normalized();
   const double angle = 27;
@@ -117,6 +116,35 @@ TEST(mesh_to_tolerance, rotated_cube_keeps_its_corners_in_few_triangles) {
     for (const Vec3& v : m.vertices) nearest = std::min(nearest, (v - corner).norm());
     EXPECT_LE(nearest, 2 * tol) << "corner " << c;
   }
+}
+
+TEST(mesh_to_tolerance, rotated_cylinder_keeps_its_rims_within_the_tolerance) {
+  // Curved creases: the rims, where tangent planes meet off the circle and the sharpening
+  // pass's apexes may lie further than a hundredth from it.
+  const double r = 5, len = 10, tol = 0.01;
+  const Vec3 axis = Vec3(1, 2, 3).normalized();
+  const double angle = 27;
+  ToleranceStats st;
+  const TriMesh m =
+      mesh_to_tolerance(model::rotate(model::cylinder(r, len), axis, angle), tol, {}, &st);
+  EXPECT_TRUE(validate(m).valid()) << validate(m).summary();
+  EXPECT_TRUE(validate(test::rounded_to_float(m)).valid());
+  const double th = angle * std::numbers::pi / 180;
+  Eigen::Matrix3d k;
+  k << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
+  const Eigen::Matrix3d rot =
+      Eigen::Matrix3d::Identity() + std::sin(th) * k + (1 - std::cos(th)) * k * k;
+  // Distance to the finite cylinder in its own frame (radial and axial excess).
+  const auto distance = [&](const Vec3& p) {
+    const Vec3 q = rot.transpose() * p;
+    const double dr = std::hypot(q.x(), q.y()) - r, dz = std::max(-q.z(), q.z() - len);
+    const double outside = std::hypot(std::max(dr, 0.0), std::max(dz, 0.0));
+    return std::abs(outside > 0 ? outside : std::max(dr, dz));
+  };
+  EXPECT_LE(worst_distance(m, distance), tol);
+  EXPECT_TRUE(st.met);
+  // Flat caps and a side sized to the tolerance: far below the certified mesh.
+  EXPECT_LT(m.triangles.size(), 1000u);
 }
 
 TEST(mesh_to_tolerance, two_spheres_a_tenth_apart_stay_two_bodies) {

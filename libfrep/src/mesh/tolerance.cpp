@@ -21,6 +21,7 @@
 #include "frep/mesh/validate.hpp"
 #include "memory_refusal.hpp"
 #include "parallel_for.hpp"
+#include "sharpen_repair.hpp"
 #include "triangle_samples.hpp"
 #include "volume_balance.hpp"
 
@@ -41,9 +42,12 @@ constexpr double kCoarsestCell = 1.0 / 40;
 constexpr int kThinRetries = 3;
 // Decimations tried, each within half the bound of the last, before the certified mesh is kept.
 constexpr int kDecimationAttempts = 3;
-// The measure's lattice (1/6 of the edges, 25 points a triangle) is finer than the one each
-// collapse is checked on (quarters), so what it reports is not only what the guard saw.
+// The certified mesh's measure (1/6 of the edges, 25 points a triangle) is finer than the
+// lattice each collapse is checked on (quarters), so what it reports is not only what the
+// guard saw. The output's (1/10, 63 points; the output is small) holds the fifths and halves
+// too: a triangle from a crease to a curved face, as repairs make, can peak between sixths.
 constexpr int kMeasureLattice = 6;
+constexpr int kOutputLattice = 10;
 // Triangles per chunk of the parallel measure.
 constexpr std::size_t kChunk = 2048;
 
@@ -78,11 +82,12 @@ unsigned thread_count(int threads) {
 struct Deviation {
   double max = 0;
   std::size_t triangles_over = 0;
+  std::vector<std::uint32_t> over;  // those triangles, when asked for
 };
 
 Deviation measure(const std::shared_ptr<const field::Tape>& tape, const TriMesh& m,
                   const Box3& region, unsigned threads, const std::atomic<bool>* cancel,
-                  double over = HUGE_VAL) {
+                  double over = HUGE_VAL, bool list_over = false, int lattice = kMeasureLattice) {
   const std::size_t chunks = (m.triangles.size() + kChunk - 1) / kChunk;
   threads = unsigned(std::clamp<std::size_t>(chunks, 1, threads));
   std::vector<FieldDistance> distance;
@@ -101,9 +106,10 @@ Deviation measure(const std::shared_ptr<const field::Tape>& tape, const TriMesh&
           // The first corner only: in a closed mesh every vertex is some triangle's first.
           double w = distance[t](a);
           detail::for_each_triangle_sample(
-              a, b, e, [&](const Vec3& q) { w = std::max(w, distance[t](q)); }, kMeasureLattice);
+              a, b, e, [&](const Vec3& q) { w = std::max(w, distance[t](q)); }, lattice);
           d.max = std::max(d.max, w);
           d.triangles_over += w > over;
+          if (list_over && w > over) d.over.push_back(std::uint32_t(i));
         }
       },
       [](std::size_t) {});
@@ -111,7 +117,9 @@ Deviation measure(const std::shared_ptr<const field::Tape>& tape, const TriMesh&
   for (const Deviation& d : part) {
     all.max = std::max(all.max, d.max);
     all.triangles_over += d.triangles_over;
+    all.over.insert(all.over.end(), d.over.begin(), d.over.end());
   }
+  std::sort(all.over.begin(), all.over.end());
   return all;
 }
 
@@ -131,7 +139,9 @@ Box3 model_bounds(const model::Shape& shape, const MeshOptions& o) {
 bool balance_in_place(const std::shared_ptr<const field::Tape>& tape, TriMesh& mesh, double limit,
                       double& deviation, const MeshOptions& options, unsigned threads) {
   TriMesh balanced = detail::balance_volume(mesh, tape, options.region, threads, options.cancel);
-  const double dev = measure(tape, balanced, options.region, threads, options.cancel).max;
+  const double dev = measure(tape, balanced, options.region, threads, options.cancel, HUGE_VAL,
+                             false, kOutputLattice)
+                         .max;
   // Where a crease the moves leave alone sets the largest deviation, rounding to float alone
   // changes it in the seventh digit: that much is not straying further.
   if (!(dev <= std::max(limit, deviation) * (1 + 1e-6)) || !validate(balanced).valid())
@@ -158,7 +168,9 @@ void check_tolerance(double tolerance, const Box3& bounds, const char* owner) {
 
 double max_deviation(const model::Shape& shape, const TriMesh& mesh, const Box3& region,
                      int threads) {
-  return measure(field::compile(shape), mesh, region, thread_count(threads), nullptr).max;
+  return measure(field::compile(shape), mesh, region, thread_count(threads), nullptr, HUGE_VAL,
+                 false, kOutputLattice)
+      .max;
 }
 
 TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const MeshOptions& options,
@@ -189,7 +201,10 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
   uniform.tolerance = 0;
   // The decimation holds the mesh in OpenMesh: counted before anything is allocated.
   uniform.extra_bytes_per_triangle += kDecimateBytesPerTriangle;
-  TriMesh mesh;
+  // Crease and corner triangles the sharpening pass left as chamfers get vertices on the
+  // feature (clipped meshes keep theirs: their caps are not the field's surface).
+  const bool repairable = options.sharp_features && options.region.is_empty();
+  TriMesh mesh, unrepaired;
   double dev = HUGE_VAL, cell = 0;
   int passes = 0, thin_retries = 0;
   for (; passes < kMaxPasses; ++passes) {
@@ -222,8 +237,23 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
       --passes;
       continue;
     }
-    const Deviation d =
-        measure(tape, next, options.region, threads, options.cancel, kUniformShare * tolerance);
+    Deviation d = measure(tape, next, options.region, threads, options.cancel,
+                          kUniformShare * tolerance, repairable);
+    // Few triangles over: creases the mesher could not sharpen, whose error falls only
+    // linearly with the cell; a finer mesh everywhere would not pay. Only those are repaired:
+    // many over are not creases (a field far from a distance, a thin part), and repairs there
+    // cost more than they mend (the bearing: 10x the time for the same deviation).
+    const bool local = double(d.triangles_over) < kLocalFraction * double(next.triangles.size());
+    unrepaired = TriMesh();
+    if (repairable && local && !d.over.empty()) {
+      // Kept: a repaired mesh whose every decimation fails the whole check is decimated
+      // unrepaired instead.
+      unrepaired = next;
+      detail::repair_creases(
+          next, d.over, tape,
+          {.limit = kUniformShare * tolerance, .h = h, .cancel = options.cancel});
+      d = measure(tape, next, options.region, threads, options.cancel, kUniformShare * tolerance);
+    }
     mesh = std::move(next);
     dev = d.max;
     cell = h;
@@ -231,10 +261,7 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
       ++passes;
       break;
     }
-    // Few triangles over: creases the mesher could not sharpen, whose error falls only
-    // linearly with the cell; a finer mesh everywhere would not pay.
-    if (passes + 1 == kMaxPasses ||
-        double(d.triangles_over) < kLocalFraction * double(mesh.triangles.size())) {
+    if (passes + 1 == kMaxPasses || local) {
       ++passes;
       break;
     }
@@ -251,32 +278,75 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
   d.cancel = options.cancel;
   // Decimation keeps the positions of the vertices it keeps. Rounded to float first (as STL and
   // 3MF store them), the exact checks of each collapse run on the coordinates that are written,
-  // so no sliver collapses and no pair starts to cross when the file is written. The certified
-  // mesh is valid as float (the mesher checks its edits rounded too); if it is not, it is kept.
-  TriMesh rounded = mesh;
-  for (Vec3& v : rounded.vertices)
-    for (int i = 0; i < 3; ++i) v[i] = double(float(v[i]));
-  const bool decimate_rounded = validate(rounded).valid();
-  // The collapses are checked against their neighbourhood only: two sheets closer than the
-  // tolerance (a thin blade, a tube's walls) can still be pushed through each other. The result
-  // is checked whole; a failure decimates again within half the bound, and the certified mesh
-  // itself is kept when no bound gives a valid one.
-  for (int attempt = 0; decimate_rounded && attempt < kDecimationAttempts; ++attempt) {
-    // 10 % spare for the points between the samples a collapse checks: the error of a flat
-    // triangle over a smooth surface is quadratic, largest near the centroid, which is checked.
-    // A mesh over the tolerance in places (met = false) is coarsened elsewhere: a collapse next
-    // to a triangle already over it changes that triangle and is refused.
-    d.max_error = 0.9 * tolerance / double(1 << attempt);
-    TriMesh trial = rounded;
-    decimate(trial, d);
-    if (validate(trial).valid()) {
-      mesh = std::move(trial);
-      break;
+  // so no sliver collapses and no pair starts to cross when the file is written. A mesh that is
+  // not valid as float (the mesher and the repairs check their edits rounded too) is not
+  // decimated. The collapses are checked against their neighbourhood only: two sheets closer
+  // than the tolerance (a thin blade, a tube's walls) can still be pushed through each other. The
+  // result is checked whole; a failure decimates again within half the bound, and the certified
+  // mesh itself is kept when no bound gives a valid one.
+  const auto valid = [](const TriMesh& m) {
+    if (!validate(m).valid()) return false;
+    TriMesh f = m;
+    for (Vec3& v : f.vertices)
+      for (int i = 0; i < 3; ++i) v[i] = double(float(v[i]));
+    return validate(f).valid();
+  };
+  bool decimated = false;
+  for (TriMesh* source : {&mesh, &unrepaired}) {
+    if (source->triangles.empty()) continue;
+    TriMesh rounded = *source;
+    for (Vec3& v : rounded.vertices)
+      for (int i = 0; i < 3; ++i) v[i] = double(float(v[i]));
+    if (!validate(rounded).valid()) continue;
+    for (int attempt = 0; attempt < kDecimationAttempts && !decimated; ++attempt) {
+      // 10 % spare for the points between the samples a collapse checks: the error of a flat
+      // triangle over a smooth surface is quadratic, largest near the centroid, which is
+      // checked. A mesh over the tolerance in places (met = false) is coarsened elsewhere: a
+      // collapse next to a triangle already over it changes that triangle and is refused.
+      d.max_error = 0.9 * tolerance / double(1 << attempt);
+      TriMesh trial = rounded;
+      decimate(trial, d);
+      if (validate(trial).valid()) {
+        mesh = std::move(trial);
+        decimated = true;
+      }
+    }
+    if (decimated) break;
+  }
+  unrepaired = TriMesh();
+  progress(0.9);
+  Deviation final_dev = measure(tape, mesh, options.region, threads, options.cancel, tolerance,
+                                repairable, kOutputLattice);
+  // Decimation leaves other neighbours around what the certified mesh's repair could not mend
+  // (a vertex just off a crease, next to crease vertices): mended again there, kept if valid.
+  // Only a few strays are mended (a tiny mesh may have them all over), and the index's cells
+  // follow the decimated triangles' size: twice the median extent, at least the cell.
+  if (repairable && !final_dev.over.empty() &&
+      double(final_dev.over.size()) <=
+          std::max(64.0, kLocalFraction * double(mesh.triangles.size()))) {
+    TriMesh mended = mesh;
+    std::vector<double> extent;
+    extent.reserve(mesh.triangles.size());
+    for (const Triangle& t : mesh.triangles) {
+      const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+      extent.push_back((a.cwiseMax(b).cwiseMax(c) - a.cwiseMin(b).cwiseMin(c)).maxCoeff());
+    }
+    std::nth_element(extent.begin(), extent.begin() + std::ptrdiff_t(extent.size() / 2),
+                     extent.end());
+    const double index_cell = std::max(cell, 2 * extent[extent.size() / 2]);
+    detail::repair_creases(
+        mended, final_dev.over, tape,
+        {.limit = 0.9 * tolerance, .h = cell, .index_cell = index_cell, .cancel = options.cancel});
+    const Deviation d = measure(tape, mended, options.region, threads, options.cancel, tolerance,
+                                false, kOutputLattice);
+    const bool better = d.max < final_dev.max ||
+                        (d.max <= final_dev.max && d.triangles_over < final_dev.triangles_over);
+    if (better && mended.triangles.size() <= uniform_triangles && valid(mended)) {
+      mesh = std::move(mended);
+      final_dev = d;
     }
   }
-  progress(0.9);
-  double final_dev = measure(tape, mesh, options.region, threads, options.cancel).max;
-  const bool balance = balance_in_place(tape, mesh, tolerance, final_dev, options, threads);
+  const bool balance = balance_in_place(tape, mesh, tolerance, final_dev.max, options, threads);
   progress(1.0);
   if (stats) {
     stats->tolerance = tolerance;
@@ -284,8 +354,8 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
     stats->passes = passes;
     stats->uniform_triangles = uniform_triangles;
     stats->triangles = mesh.triangles.size();
-    stats->max_deviation = final_dev;
-    stats->met = final_dev <= tolerance;
+    stats->max_deviation = final_dev.max;
+    stats->met = final_dev.max <= tolerance;
     stats->volume_balanced = balance;
   }
   return mesh;
@@ -295,7 +365,9 @@ bool balance_volume(const model::Shape& shape, TriMesh& mesh, double limit,
                     const MeshOptions& options) {
   const auto tape = field::compile(shape);
   const unsigned threads = thread_count(options.threads);
-  double dev = measure(tape, mesh, options.region, threads, options.cancel).max;
+  double dev =
+      measure(tape, mesh, options.region, threads, options.cancel, HUGE_VAL, false, kOutputLattice)
+          .max;
   return balance_in_place(tape, mesh, limit, dev, options, threads);
 }
 
