@@ -134,11 +134,14 @@ Box3 model_bounds(const model::Shape& shape, const MeshOptions& o) {
 }
 
 // The faces' sag, one-sided on convex and concave faces, balanced by moving the vertices off
-// the surface (detail::balance_volume()); kept when it stays valid as float and does not stray
-// further than `limit` or the mesh before it (`deviation`, updated).
+// the surface (detail::balance_volume()); kept when it stays valid (as float, with `as_float`:
+// the result is then rounded) and does not stray further than `limit` or the mesh before it
+// (`deviation`, updated).
 bool balance_in_place(const std::shared_ptr<const field::Tape>& tape, TriMesh& mesh, double limit,
-                      double& deviation, const MeshOptions& options, unsigned threads) {
-  TriMesh balanced = detail::balance_volume(mesh, tape, options.region, threads, options.cancel);
+                      double& deviation, const MeshOptions& options, unsigned threads,
+                      bool as_float) {
+  TriMesh balanced =
+      detail::balance_volume(mesh, tape, options.region, threads, options.cancel, as_float);
   const double dev = measure(tape, balanced, options.region, threads, options.cancel, HUGE_VAL,
                              false, kOutputLattice)
                          .max;
@@ -346,7 +349,8 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
       final_dev = d;
     }
   }
-  const bool balance = balance_in_place(tape, mesh, tolerance, final_dev.max, options, threads);
+  const bool balance =
+      balance_in_place(tape, mesh, tolerance, final_dev.max, options, threads, true);
   progress(1.0);
   if (stats) {
     stats->tolerance = tolerance;
@@ -368,7 +372,7 @@ bool balance_volume(const model::Shape& shape, TriMesh& mesh, double limit,
   double dev =
       measure(tape, mesh, options.region, threads, options.cancel, HUGE_VAL, false, kOutputLattice)
           .max;
-  return balance_in_place(tape, mesh, limit, dev, options, threads);
+  return balance_in_place(tape, mesh, limit, dev, options, threads, false);
 }
 
 }  // namespace frep::mesh

@@ -23,6 +23,8 @@ constexpr double kReachShare = 0.1;
 constexpr int kPasses = 2;
 // Rounds of taking back moves that made neighbouring triangles cross.
 constexpr int kUndoRounds = 4;
+// Smallest move made, mm.
+constexpr double kLeastMove = 1e-8;
 
 // Signed first-order distance to the surface (negative inside); 0 for a point nearer a face of
 // `region` than the surface (a cap, which is flat and exact) or where the field has no gradient.
@@ -42,7 +44,8 @@ double signed_distance(field::GradientEvaluator& eval, const Box3& region, const
 }  // namespace
 
 TriMesh balance_volume(const TriMesh& mesh, const std::shared_ptr<const field::Tape>& tape,
-                       const Box3& region, unsigned threads, const std::atomic<bool>* cancel) {
+                       const Box3& region, unsigned threads, const std::atomic<bool>* cancel,
+                       bool round_to_float) {
   const std::size_t nt = mesh.triangles.size(), nv = mesh.vertices.size();
   // Each triangle's twice-area and unit normal, and each vertex's mean normal, from the input.
   std::vector<double> weight(nt), area(nv, 0);
@@ -117,8 +120,13 @@ TriMesh balance_volume(const TriMesh& mesh, const std::shared_ptr<const field::T
       moved[v] = to;
     }
   }
-  for (Vec3& p : out.vertices)
-    for (int i = 0; i < 3; ++i) p[i] = double(float(p[i]));
+  // A move below any tolerance is noise (|F| / |grad F| of a rotated plane is 1e-15, not 0),
+  // and would take a flat face's vertices off their common plane: taken back.
+  for (std::size_t v = 0; v < nv; ++v)
+    if (std::abs(moved[v]) < kLeastMove) out.vertices[v] = mesh.vertices[v];
+  if (round_to_float)
+    for (Vec3& p : out.vertices)
+      for (int i = 0; i < 3; ++i) p[i] = double(float(p[i]));
 
   // Moves that make triangles sharing a corner cross (a fin's two sides, a fan folded by
   // unequal moves) are taken back, with every corner of the pair, until none is left; what

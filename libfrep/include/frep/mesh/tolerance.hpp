@@ -58,9 +58,10 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance,
 /// that are off creases by the mean signed distance of their faces from the surface, along
 /// their normal, so the faces' sag no longer takes volume away on convex faces (nor adds it on
 /// concave ones): what mesh_to_tolerance() does last, for meshes made otherwise (STEP's
-/// decimated uniform meshes). The moves are kept, rounded to float, only when the mesh stays
-/// valid and its deviation (as max_deviation()) is at most `limit` mm or what it was before;
-/// returns whether they were. options.region, threads and cancel apply.
+/// decimated uniform meshes). The moves are kept only when the mesh stays valid and its
+/// deviation (as max_deviation()) is at most `limit` mm or what it was before; returns whether
+/// they were. Coordinates are not rounded (mesh_to_tolerance() rounds its own to float first).
+/// options.region, threads and cancel apply.
 bool balance_volume(const model::Shape& shape, TriMesh& mesh, double limit,
                     const MeshOptions& options = {});
 
