@@ -39,6 +39,15 @@ double worst_distance(const TriMesh& m, Distance&& distance) {
   return worst;
 }
 
+// A rotation about a unit axis by degrees, written out (Rodrigues), independent of the model's
+// transform code.
+Eigen::Matrix3d rotation(const Vec3& axis, double degrees) {
+  const double th = degrees * std::numbers::pi / 180;
+  Eigen::Matrix3d k;
+  k << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
+  return Eigen::Matrix3d::Identity() + std::sin(th) * k + (1 - std::cos(th)) * k * k;
+}
+
 TEST(mesh_to_tolerance, sphere_within_a_hundredth_in_few_triangles) {
   const double r = 10, tol = 0.01;
   ToleranceStats st;
@@ -96,12 +105,7 @@ TEST(mesh_to_tolerance, rotated_cube_keeps_its_corners_in_few_triangles) {
   const TriMesh m = mesh_to_tolerance(cube, tol);
   EXPECT_TRUE(validate(m).valid()) << validate(m).summary();
   EXPECT_LE(m.triangles.size(), 300u);
-  // The rotation written out (Rodrigues), independent of the model's transform code.
-  const double th = angle * std::numbers::pi / 180;
-  Eigen::Matrix3d k;
-  k << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
-  const Eigen::Matrix3d rot =
-      Eigen::Matrix3d::Identity() + std::sin(th) * k + (1 - std::cos(th)) * k * k;
+  const Eigen::Matrix3d rot = rotation(axis, angle);
   // Distance to the cube's surface in its own frame: the box's signed distance, absolute.
   const auto distance = [&](const Vec3& p) {
     const Vec3 q = (rot.transpose() * p).cwiseAbs() - Vec3::Constant(a / 2);
@@ -129,11 +133,7 @@ TEST(mesh_to_tolerance, rotated_cylinder_keeps_its_rims_within_the_tolerance) {
       mesh_to_tolerance(model::rotate(model::cylinder(r, len), axis, angle), tol, {}, &st);
   EXPECT_TRUE(validate(m).valid()) << validate(m).summary();
   EXPECT_TRUE(validate(test::rounded_to_float(m)).valid());
-  const double th = angle * std::numbers::pi / 180;
-  Eigen::Matrix3d k;
-  k << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
-  const Eigen::Matrix3d rot =
-      Eigen::Matrix3d::Identity() + std::sin(th) * k + (1 - std::cos(th)) * k * k;
+  const Eigen::Matrix3d rot = rotation(axis, angle);
   // Distance to the finite cylinder in its own frame (radial and axial excess).
   const auto distance = [&](const Vec3& p) {
     const Vec3 q = rot.transpose() * p;
