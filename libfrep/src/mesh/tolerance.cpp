@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "float_rounding.hpp"
 #include "frep/error.hpp"
 #include "frep/field/bounds.hpp"
 #include "frep/field/gradient_eval.hpp"
@@ -290,16 +291,14 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
   const auto valid = [](const TriMesh& m) {
     if (!validate(m).valid()) return false;
     TriMesh f = m;
-    for (Vec3& v : f.vertices)
-      for (int i = 0; i < 3; ++i) v[i] = double(float(v[i]));
+    detail::round_to_float(f);
     return validate(f).valid();
   };
   bool decimated = false;
   for (TriMesh* source : {&mesh, &unrepaired}) {
     if (source->triangles.empty()) continue;
     TriMesh rounded = *source;
-    for (Vec3& v : rounded.vertices)
-      for (int i = 0; i < 3; ++i) v[i] = double(float(v[i]));
+    detail::round_to_float(rounded);
     if (!validate(rounded).valid()) continue;
     for (int attempt = 0; attempt < kDecimationAttempts && !decimated; ++attempt) {
       // 10 % spare for the points between the samples a collapse checks: the error of a flat

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "float_rounding.hpp"
 #include "frep/field/gradient_eval.hpp"
 #include "parallel_for.hpp"
 #include "triangle_intersection.hpp"
@@ -45,7 +46,7 @@ double signed_distance(field::GradientEvaluator& eval, const Box3& region, const
 
 TriMesh balance_volume(const TriMesh& mesh, const std::shared_ptr<const field::Tape>& tape,
                        const Box3& region, unsigned threads, const std::atomic<bool>* cancel,
-                       bool round_to_float) {
+                       bool as_float) {
   const std::size_t nt = mesh.triangles.size(), nv = mesh.vertices.size();
   // Each triangle's twice-area and unit normal, and each vertex's mean normal, from the input.
   std::vector<double> weight(nt), area(nv, 0);
@@ -124,9 +125,7 @@ TriMesh balance_volume(const TriMesh& mesh, const std::shared_ptr<const field::T
   // and would take a flat face's vertices off their common plane: taken back.
   for (std::size_t v = 0; v < nv; ++v)
     if (std::abs(moved[v]) < kLeastMove) out.vertices[v] = mesh.vertices[v];
-  if (round_to_float)
-    for (Vec3& p : out.vertices)
-      for (int i = 0; i < 3; ++i) p[i] = double(float(p[i]));
+  if (as_float) detail::round_to_float(out);
 
   // Moves that make triangles sharing a corner cross (a fin's two sides, a fan folded by
   // unequal moves) are taken back, with every corner of the pair, until none is left; what
