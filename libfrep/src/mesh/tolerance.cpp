@@ -39,6 +39,11 @@ constexpr double kLocalFraction = 0.03;
 // Coarsest cell, as a fraction of the model's largest side: coarser grids start to miss
 // features whatever the tolerance.
 constexpr double kCoarsestCell = 1.0 / 40;
+// Halvings of the first cell for features it samples in some places and not in others.
+constexpr int kFeatureHalvings = 3;
+// Volume change from a cell to its half beyond which features were missed: this share of the
+// volume, or half of area x tolerance when more (what the sag of the meshes may account for).
+constexpr double kFeatureVolumeShare = 0.006;
 // Halvings of the first cell tried for a part thinner than it everywhere.
 constexpr int kThinRetries = 3;
 // Decimations tried, each within half the bound of the last, before the certified mesh is kept.
@@ -141,8 +146,8 @@ Box3 model_bounds(const model::Shape& shape, const MeshOptions& o) {
 bool balance_in_place(const std::shared_ptr<const field::Tape>& tape, TriMesh& mesh, double limit,
                       double& deviation, const MeshOptions& options, unsigned threads,
                       bool as_float) {
-  TriMesh balanced =
-      detail::balance_volume(mesh, tape, options.region, threads, options.cancel, as_float);
+  TriMesh balanced = detail::balance_volume(mesh, tape, options.region, std::max(limit, deviation),
+                                            threads, options.cancel, as_float);
   const double dev = measure(tape, balanced, options.region, threads, options.cancel, HUGE_VAL,
                              false, kOutputLattice)
                          .max;
@@ -208,6 +213,31 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
   // Crease and corner triangles the sharpening pass left as chamfers get vertices on the
   // feature (clipped meshes keep theirs: their caps are not the field's surface).
   const bool repairable = options.sharp_features && options.region.is_empty();
+  // A feature thinner than the cell falls between the grid points in some places and not in
+  // others (a chain's bushings at 1/80 of its length lost 70 % of their volume, and nothing on
+  // the mesh shows it): the cell is halved while the mesh at half of it has other pieces or
+  // another volume. Cells under 2 x tolerance sample every feature the tolerance keeps.
+  TriMesh first;  // the mesh at h, when the check made it
+  for (int k = 0; k < kFeatureHalvings && h > 2 * tolerance; ++k) {
+    TriMesh finer;
+    try {
+      uniform.resolution = h;
+      if (first.empty()) first = mesh_shape(shape, uniform);
+      uniform.resolution = h / 2;
+      finer = mesh_shape(shape, uniform);
+    } catch (const Error& e) {
+      if (e.code() == ErrorCode::Cancelled) throw;
+      break;  // too thin for h (the passes below retry finer) or too big for h / 2
+    }
+    const double v = signed_volume(first), vf = signed_volume(finer);
+    const double allowed =
+        std::max(kFeatureVolumeShare * std::abs(vf), 0.5 * surface_area(finer) * tolerance);
+    if (connected_pieces(first) == connected_pieces(finer) && std::abs(vf - v) <= allowed) break;
+    h /= 2;
+    first = std::move(finer);
+  }
+  const double first_h = h;
+
   TriMesh mesh, unrepaired;
   double dev = HUGE_VAL, cell = 0;
   int passes = 0, thin_retries = 0;
@@ -217,7 +247,12 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
     uniform.progress = [&](double f) { progress(from + span * f); };
     TriMesh next;
     try {
-      next = mesh_shape(shape, uniform);
+      if (h == first_h && !first.empty()) {
+        next = std::move(first);
+        first = TriMesh();
+      } else {
+        next = mesh_shape(shape, uniform);
+      }
     } catch (const detail::MemoryRefusal& refusal) {
       if (dev <= tolerance) break;  // the last mesh is within the tolerance: coarsen it
       const double fit = refusal.finest_resolution();

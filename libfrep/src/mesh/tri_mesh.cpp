@@ -3,6 +3,8 @@
 #include "frep/mesh/tri_mesh.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <vector>
 
 namespace frep::mesh {
 
@@ -42,6 +44,26 @@ double surface_area(const TriMesh& m) {
     twice += (m.vertices[t[1]] - a).cross(m.vertices[t[2]] - a).norm();
   }
   return 0.5 * twice;
+}
+
+std::size_t connected_pieces(const TriMesh& m) {
+  std::vector<std::uint32_t> parent(m.vertices.size());
+  for (std::uint32_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  const auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<bool> used(m.vertices.size(), false);
+  for (const Triangle& t : m.triangles) {
+    if (!in_range(m, t)) continue;
+    for (const std::uint32_t v : t) used[v] = true;
+    parent[find(t[1])] = find(t[0]);
+    parent[find(t[2])] = find(t[0]);
+  }
+  std::size_t n = 0;
+  for (std::uint32_t i = 0; i < parent.size(); ++i)
+    if (used[i] && find(i) == i) ++n;
+  return n;
 }
 
 Box3 bounding_box(const TriMesh& m) {

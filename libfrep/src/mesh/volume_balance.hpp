@@ -20,12 +20,15 @@ namespace frep::mesh::detail {
 // comes out within a few hundredths of a percent and the largest deviation falls (the centroid
 // sag shrinks by the move, the vertices leave the surface by less). Crease and corner vertices,
 // and points on the faces of a non-empty `region` (caps of a clipped solid), stay put, as do
-// vertices whose move would be under 1e-8 mm (a flat face stays flat). With `as_float`
+// vertices whose move would be under 1e-8 mm (a flat face stays flat). No vertex moves further
+// than would take a face of its own (measured on the lattice of tenths of its edges) more than
+// `limit` from the surface: on a saddle, where a face's chord lies outside and its neighbours'
+// inside, the full move took a torus 1.2 x its tolerance off. With `as_float`
 // the result is rounded to float; moves that make triangles sharing a corner cross are taken
 // back. Returns the mesh with the moves; the caller checks it whole (validity, deviation) and
 // keeps whichever it trusts.
 TriMesh balance_volume(const TriMesh& mesh, const std::shared_ptr<const field::Tape>& tape,
-                       const Box3& region, unsigned threads, const std::atomic<bool>* cancel,
-                       bool as_float);
+                       const Box3& region, double limit, unsigned threads,
+                       const std::atomic<bool>* cancel, bool as_float);
 
 }  // namespace frep::mesh::detail

@@ -24,6 +24,9 @@ struct TriMesh {
 double signed_volume(const TriMesh& m);
 /// Total triangle area, mm².
 double surface_area(const TriMesh& m);
+/// Pieces of the mesh connected through its triangles' corners (unused vertices not counted):
+/// a closed mesh's shells.
+std::size_t connected_pieces(const TriMesh& m);
 /// Box of the vertices actually used by triangles.
 Box3 bounding_box(const TriMesh& m);
 
