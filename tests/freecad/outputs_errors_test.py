@@ -162,6 +162,13 @@ def run():
     check("FaceBudget" in blob.Error and "--" not in blob.Error,
           "the face budget message names FaceBudget: %r" % blob.Error)
     log("face budget: %s" % blob.Error)
+    # A budget the default decimation misses (2466 faces here) is met by a coarser mesh, not
+    # refused (the corkscrew sample failed at its defaults so): one valid solid within it.
+    blob.FaceBudget = 1000
+    doc.recompute()
+    check(not blob.Error and blob.Shape.isValid() and len(blob.Shape.Solids) == 1
+          and len(blob.Shape.Faces) <= 1000,
+          "a budget under the default mesh is met: %d faces, %r" % (len(blob.Shape.Faces), blob.Error))
     blob.FaceBudget = 20000
     blob.ShapeMode = "Exact"
     doc.recompute()

@@ -3,8 +3,10 @@
 new user gets them (default Resolution, FaceBudget and ShapeMode): one line per part in the
 result log, those over 2 s marked. Not a ctest (minutes of work); run it with
   python3 tests/freecad/run_freecad.py --mode cmd --timeout 1800 --build-dir build \\
-      --source-dir . --script tests/freecad/recompute_times.py"""
+      --source-dir . --script tests/freecad/recompute_times.py
+FREP_PARTS (comma-separated names) measures only those."""
 
+import os
 import time
 
 from harness import check, log, progress, record
@@ -18,7 +20,10 @@ def run():
 
     doc = App.newDocument("times")
     slow = []
+    only = [n for n in os.environ.get("FREP_PARTS", "").split(",") if n]
     for spec in frep.parts():
+        if only and spec["name"] not in only:
+            continue
         obj = fw.make(doc, spec["name"])
         t0 = time.time()
         doc.recompute()

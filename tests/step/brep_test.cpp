@@ -354,6 +354,24 @@ TEST(ToBrep, ExactModeNamesTheKindItCannotLower) {
   }
 }
 
+// A budget the default decimation bound misses is met by a coarser bound, not by a refusal:
+// the body stays one closed solid within 16 x that default (1/1000 of its side), its volume
+// the sphere's within area x the bound it reports.
+TEST(ToBrep, MeetsTheFaceBudgetByACoarserMesh) {
+  BrepOptions o;
+  o.mode = BrepMode::Mesh;
+  const BrepBody fine = to_brep({Body{"ball", sphere(5), std::nullopt, ""}}, o)[0];
+  o.face_budget = fine.triangles / 3;
+  const BrepBody b = to_brep({Body{"ball", sphere(5), std::nullopt, ""}}, o)[0];
+  EXPECT_LE(b.triangles, o.face_budget);
+  EXPECT_GT(b.mesh_error, fine.mesh_error);
+  EXPECT_LE(b.mesh_error, 16 * 10.0 / 1000);
+  const auto r = test::read_brep(b.brep);
+  EXPECT_TRUE(r.valid);
+  EXPECT_EQ(r.solids, 1u);
+  EXPECT_NEAR(r.volume, 4.0 / 3 * kPi * 125, 4 * kPi * 25 * b.mesh_error);
+}
+
 TEST(ToBrep, RefusesAMeshOverTheFaceBudget) {
   const Shape handle = parts::find_sample("handle")->build();
   BrepOptions o;

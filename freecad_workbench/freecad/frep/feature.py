@@ -493,20 +493,27 @@ PREFERENCES = "User parameter:BaseApp/Preferences/Mod/frep"
 
 def preferences():
     """The workbench's preferences: AutoResolutionDivisions (a Resolution of 0 meshes at the
-    part's largest side over this many cells; default 100), FaceBudget and DefaultShapeMode
-    (Auto, Exact or Mesh) of new features."""
+    part's largest side over this many cells; default 0, libfrep's own choice), FaceBudget and
+    DefaultShapeMode (Auto, Exact or Mesh) of new features."""
     return App.ParamGet(PREFERENCES)
 
 
 def effective_resolution(obj, bodies):
-    """The feature's Resolution, or for 0 the part's largest side / AutoResolutionDivisions."""
+    """The feature's Resolution, or for 0 the part's largest side / AutoResolutionDivisions;
+    0 when that preference is unset and libfrep picks the cell itself (1/40 of each meshed
+    part's side, refined where that changes its volume or breaks it into pieces; the module
+    without to_brep() meshes at 1/100)."""
     res = property_value(obj, "Resolution")
     if res > 0:
         return res
-    divisions = max(4, preferences().GetInt("AutoResolutionDivisions", 100))
+    divisions = preferences().GetInt("AutoResolutionDivisions", 0)
+    if divisions <= 0:
+        if hasattr(frep, "to_brep"):
+            return 0.0
+        divisions = 100
     lo, hi = frep.union(*[b.shape for b in bodies]).bounds()
     size = max(h - l for l, h in zip(lo, hi))
-    return size / divisions if 0 < size < float("inf") else 0.0
+    return size / max(4, divisions) if 0 < size < float("inf") else 0.0
 
 
 class FeatureBase:
@@ -537,7 +544,8 @@ class FeatureBase:
             obj.addProperty("App::PropertyLength", "Resolution", _GROUP_FREP,
                             "Mesher cell for the mesh-based parts of the shape (the largest one "
                             "with a Tolerance), mm "
-                            "(0: the part's size / AutoResolutionDivisions, default 100)")
+                            "(0: libfrep's choice, or the part's size / AutoResolutionDivisions when "
+                            "that preference is set)")
         if "Tolerance" not in have:
             obj.addProperty("App::PropertyLength", "Tolerance", _GROUP_FREP,
                             "Largest distance of the mesh-based faces from the true surface, mm, "

@@ -40,8 +40,10 @@ std::string_view to_string(BrepMode mode);
 struct BrepOptions {
   BrepMode mode = BrepMode::Auto;
   /// Most planar (triangle) faces the mesh-based parts of one call may have in total, > 0.
-  /// A model whose meshes do not get under it (within mesh_tolerance, or mesh_error) is refused
-  /// with the numbers (Error(InvalidParameter), where() "face_budget").
+  /// Without mesh_tolerance or mesh_error, decimation meets it by a bound up to 16 times its
+  /// default. A model whose meshes still do not get under it (or not within a given
+  /// mesh_tolerance or mesh_error) is refused with the numbers (Error(InvalidParameter), where()
+  /// "face_budget").
   std::size_t face_budget = 20000;
   /// Largest distance (mm) of the mesh-based faces from the true surface; > 0 meshes them by
   /// mesh_to_tolerance() (mesh_resolution, if set, caps its cell; mesh_error is unused).
