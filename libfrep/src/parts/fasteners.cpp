@@ -201,6 +201,20 @@ double run_out(double P) {
 
 // --- thread geometry ------------------------------------------------------------------------
 
+// The start and turns of a helix of thread_helix(), and the z range [lo, hi] its ridge takes with
+// a pitch more at both ends: a core cylinder over that range lets the STEP lowering build core
+// and ridge as one solid (lower_exact.cpp, threaded_core()).
+struct HelixSpan {
+  double start, turns, lo, hi;
+};
+HelixSpan helix_span(const ThreadSize& t, double offset, double z0, double z1, double turn) {
+  const double P = t.P;
+  const double start = offset + P * (std::floor((z0 - offset) / P) - 1);
+  const double turns = std::ceil((z1 - start) / P) + 1;
+  const double lift = start + P * turn / 360;
+  return {start, turns, lift - 1.5 * P, lift + (turns + 1.5) * P};
+}
+
 // Sweeps `profile` (in the half-plane y = 0, centred on z = 0 at angle 0) along the thread's
 // helix so that it is centred on z = offset + k·P at angle 0 for every whole k from below z0 to
 // above z1; a left-hand thread is the mirror image in the plane y = 0 (the same phase at
@@ -210,11 +224,10 @@ double run_out(double P) {
 Shape thread_helix(const Shape& profile, const ThreadSize& t, double offset, double z0, double z1,
                    double turn) {
   const double P = t.P;
-  const double start = offset + P * (std::floor((z0 - offset) / P) - 1);
-  const double turns = std::ceil((z1 - start) / P) + 1;
-  const Shape helix =
-      model::translate(model::rotate(model::helical_sweep(profile, P, turns), Vec3::UnitZ(), turn),
-                       0, 0, start + P * turn / 360);
+  const HelixSpan span = helix_span(t, offset, z0, z1, turn);
+  const Shape helix = model::translate(
+      model::rotate(model::helical_sweep(profile, P, span.turns), Vec3::UnitZ(), turn), 0, 0,
+      span.start + P * turn / 360);
   return t.left_hand ? model::scale(helix, Vec3(1, -1, 1)) : helix;
 }
 
@@ -255,14 +268,20 @@ Shape external_ridge(const ThreadSize& t, double delta) {
 // is given back inside a cone of radius d3/2 at z_full that reaches the crest at z_full − x
 // (ISO 3508), the incomplete thread. The ridges are centred on z = k·P at angle 0, so a nut in
 // its own frame screws on at any whole number of pitches. (Fused, not cut: OCCT 7.6 cuts a
-// helical groove from a cylinder only in some phases.)
-Shape external_thread_rod(const ThreadSize& t, double z0, double z_full, double z1) {
+// helical groove from a cylinder only in some phases.) The core reaches down to z_floor at most,
+// inside what the rod is fused to.
+Shape external_thread_rod(const ThreadSize& t, double z0, double z_full, double z1,
+                          double z_floor) {
   const double P = t.P, H = kSqrt3 / 2 * P, R = H / 6, delta = P / 200;
   const double r_crest = t.major / 2, r_root = t.minor / 2;
   const double r_core = r_root + (R - std::sqrt(R * R - delta * delta));
-  const Shape core = model::translate(model::cylinder(r_core, z1 - z0 + P), 0, 0, z0);
-  const Shape ridge =
-      thread_helix(external_ridge(t, delta), t, 0, std::max(z0, z_full - run_out(P)), z1, 0);
+  const double z_ridge = std::max(z0, z_full - run_out(P));
+  const Shape ridge = thread_helix(external_ridge(t, delta), t, 0, z_ridge, z1, 0);
+  // Down into the head (z0 is inside it) and up past the tip, which the end chamfer trims.
+  const HelixSpan span = helix_span(t, 0, z_ridge, z1, 0);
+  const double c0 = std::max(std::min(z0, span.lo), z_floor);
+  const double c1 = std::max(z1 + P, span.hi);
+  const Shape core = model::translate(model::cylinder(r_core, c1 - c0), 0, 0, c0);
   std::vector<Shape> parts = {core, ridge};
   if (z_full > z0) {
     const double slope = (r_crest - r_root) / run_out(P);
@@ -287,7 +306,9 @@ Shape internal_thread_hole(const ThreadSize& t, double z0, double z1) {
   const Shape ridge = model::intersect(
       {model::translate(model::box(r_root - r_in, 1, 0.9 * P), (r_root + r_in) / 2, 0, 0),
        model::half_space(Vec3(1, 0, kSqrt3), apex), model::half_space(Vec3(1, 0, -kSqrt3), apex)});
-  const Shape bore = model::translate(model::cylinder(r_crest, z1 - z0), 0, 0, z0);
+  const HelixSpan span = helix_span(t, 0, z0, z1, 45);
+  const double c0 = std::min(z0, span.lo), c1 = std::max(z1, span.hi);
+  const Shape bore = model::translate(model::cylinder(r_crest, c1 - c0), 0, 0, c0);
   return model::unite(bore, thread_helix(ridge, t, 0, z0, z1, 45));
 }
 
@@ -333,7 +354,7 @@ Shape screw(const Shape& head, const ThreadSize& t, double L, double z_full, dou
             double z_head, double z_top) {
   const double r_end = t.minor / 2 - t.P / 8, h = L - z_top + 1;
   const Shape tip = model::translate(model::cone(r_end + h, r_end, h), 0, 0, z_top - 1);
-  const Shape rod = external_thread_rod(t, z_head, z_full, L);
+  const Shape rod = external_thread_rod(t, z_head, z_full, L, z_top + 0.1);
   return model::intersect(model::unite({head, rod, under_head_fillet(t.major / 2, r_fillet)}), tip);
 }
 
