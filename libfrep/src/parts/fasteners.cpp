@@ -349,19 +349,13 @@ Shape hex_head(const MetricSize& ms) {
 // A screw: its head (below z = 0) and its shank from z_head (inside the head) to L: the
 // threaded rod with its complete thread from z_full up (run-out below, a plain shank of the
 // crest diameter under it), the under-head fillet r, and the ISO 4753 chamfered end (45°, to
-// below the root), cut last: a ring around the tip from a pitch below where the 45° cone meets
-// the crest, up past the rod's end, outside that cone (a ring, not the cone itself, so that the
-// cut meets only the thread's last turns).
+// below the root), a cone wide enough to hold the head, intersected last.
 Shape screw(const Shape& head, const ThreadSize& t, double L, double z_full, double r_fillet,
             double z_head, double z_top) {
-  const double P = t.P, r_end = t.minor / 2 - P / 8, r_crest = t.major / 2;
-  const double zc = L - (r_crest - r_end) - P, top = L + 5 * P;
-  const Shape cone =
-      model::translate(model::cone(r_end + L - zc + 1, r_end, L - zc + 1), 0, 0, zc - 1);
-  const Shape ring =
-      model::subtract(model::translate(model::cylinder(r_crest + 2 * P, top - zc), 0, 0, zc), cone);
+  const double r_end = t.minor / 2 - t.P / 8, h = L - z_top + 1;
+  const Shape tip = model::translate(model::cone(r_end + h, r_end, h), 0, 0, z_top - 1);
   const Shape rod = external_thread_rod(t, z_head, z_full, L, z_top + 0.1);
-  return model::subtract(model::unite({head, rod, under_head_fillet(r_crest, r_fillet)}), ring);
+  return model::intersect(model::unite({head, rod, under_head_fillet(t.major / 2, r_fillet)}), tip);
 }
 
 ThreadSize bolt_thread(const std::string& part, const MetricSize& ms, const Values& v) {
