@@ -164,6 +164,26 @@ TEST(ToBrep, HelicalSweepIsAScrewMotionOfTheProfile) {
   EXPECT_EQ(r.face_types.count("plane"), 1u);  // the two end discs
 }
 
+TEST(ToBrep, ThreadOnACoreIsOneSolidOfTheSweptVolume) {
+  // A square ridge x in [3, 5], |z| <= 0.6, four turns of pitch 2, on a core of radius 4 that
+  // spans the helix: the core plus, per turn, 2π ∫ x dA over the ridge's part outside it.
+  const double pitch = 2, turns = 4, rc = 4;
+  const Shape ridge = translate(box(2, 1, 1.2), 4, 0, 0);
+  const Shape core = translate(cylinder(rc, 14), 0, 0, -3);
+  const double want = kPi * rc * rc * 14 + turns * 2 * kPi * 1.2 * (25 - 16) / 2;
+  const Shape right = helical_sweep(ridge, pitch, turns);
+  for (const Shape& helix : {right, scale(right, Vec3(1, -1, 1)),
+                             translate(rotate(right, Vec3::UnitZ(), 45), 0, 0, 0.25)}) {
+    const auto r = exact_brep(unite(core, helix));
+    EXPECT_TRUE(r.valid);
+    EXPECT_EQ(r.solids, 1u);
+    expect_volume(r.volume, want);
+    // Built, not fused: the cylinder below the first turn and above the last, in halves.
+    EXPECT_EQ(r.face_types.at("cylinder"), 4u);
+    EXPECT_EQ(r.face_types.at("plane"), 4u);  // the core's ends and the ridge's end caps
+  }
+}
+
 TEST(ToBrep, BallBearingHasToroidalAndSphericalFacesAndNoTriangles) {
   const Shape b = parts::find_sample("ball_bearing")->build();
   BrepOptions o;
