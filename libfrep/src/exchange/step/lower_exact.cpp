@@ -352,7 +352,11 @@ class Lowerer {
       for (std::size_t i = 0; i < children.size() && parts.empty(); ++i) {
         for (std::size_t j = 0; j < children.size() && parts.empty(); ++j) {
           if (i == j) continue;
-          const TopoDS_Shape both = threaded_core(children[i], children[j]);
+          TopoDS_Shape both;
+          try {
+            both = threaded_core(children[i], children[j]);
+          } catch (const Standard_Failure&) {  // not built: fused as before
+          }
           if (both.IsNull()) continue;
           parts.push_back(both);
           std::vector<Shape> rest;
@@ -664,10 +668,10 @@ class Lowerer {
     std::vector<TopoDS_Face> faces;
     const TopoDS_Shape turn = pipe.Shape();
     for (int k = 0; k < n; ++k) {
-      gp_Trsf up;
-      up.SetTranslation(gp_Vec(0, 0, k * pitch));
+      gp_Trsf lift;
+      lift.SetTranslation(gp_Vec(0, 0, k * pitch));
       for (TopExp_Explorer f(turn, TopAbs_FACE); f.More(); f.Next())
-        faces.push_back(TopoDS::Face(f.Current().Moved(TopLoc_Location(up))));
+        faces.push_back(TopoDS::Face(f.Current().Moved(TopLoc_Location(lift))));
     }
     gp_Trsf top;
     top.SetTranslation(gp_Vec(0, 0, n * pitch));
@@ -713,8 +717,7 @@ class Lowerer {
                                 BRepBuilderAPI_MakeEdge(circle, kPi, t).Edge());
       faces.push_back(BRepBuilderAPI_MakeFace(w.Wire(), true).Face());
     }
-    TopoDS_Shape joined;
-    { joined = sewn_solid(faces, 1e-5); }
+    const TopoDS_Shape joined = sewn_solid(faces, 1e-5);
     if (joined.IsNull()) return {};
     return apply_affine(joined, m);
   }
