@@ -128,6 +128,7 @@ frep_target_defaults(frep_exchange)
 if(FREP_BUILD_STEP)
   add_library(frep_step
     src/exchange/step/exact_support.cpp
+    src/exchange/step/lower_bevel.cpp
     src/exchange/step/lower_exact.cpp
     src/exchange/step/lower_gear.cpp
     src/exchange/step/mesh_solid.cpp

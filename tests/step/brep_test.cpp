@@ -9,8 +9,11 @@
 #include <numbers>
 
 #include "frep/error.hpp"
+#include "frep/mesh/mass_properties.hpp"
+#include "frep/mesh/mesher.hpp"
 #include "frep/model.hpp"
 #include "frep/model/gear.hpp"
+#include "frep/model/gear_bevel.hpp"
 #include "frep/parts/samples.hpp"
 #include "step_read.hpp"
 // White box: the writer's check of an exact BRep against its model (a private header).
@@ -225,6 +228,38 @@ TEST(ToBrep, HelicalGearsKeepTheSectionArea) {
   EXPECT_TRUE(hb.valid);
   EXPECT_EQ(hb.solids, 1u);
   expect_volume(hb.volume, area * t);
+}
+
+// A bevel gear's faces are cones through its apex between the heel's back cone and the toe's:
+// sewn, they hold the field's volume (its fine mesh, extrapolated from two cells) and lie on
+// its surface, for either flank.
+TEST(ToBrep, BevelGearIsSewnFromItsCones) {
+  for (const BevelFlank flank : {BevelFlank::SphericalInvolute, BevelFlank::Tredgold}) {
+    SCOPED_TRACE(int(flank));
+    const BevelGear g{
+        .module = 1.5, .teeth = 14, .pitch_angle = 35, .face_width = 4, .flank = flank};
+    const Shape s = bevel_gear(g);
+    const auto r = exact_brep(s);
+    EXPECT_TRUE(r.valid);
+    EXPECT_EQ(r.solids, 1u);
+    EXPECT_EQ(r.closed_shells, 1u);
+    // Per tooth: heel, toe, two fillets, two flanks, tip and root; the back and the toe disc.
+    std::size_t faces = 0;
+    for (const auto& [type, n] : r.face_types) faces += n;
+    EXPECT_EQ(faces, 8u * 14 + 2);
+    mesh::MeshOptions o;
+    o.threads = 2;
+    o.resolution = 0.12;
+    const double coarse = mesh::mass_properties(mesh::mesh_shape(s, o)).volume;
+    o.resolution = 0.06;
+    const double fine = mesh::mass_properties(mesh::mesh_shape(s, o)).volume;
+    EXPECT_NEAR(r.volume, fine + (fine - coarse) / 3, 2e-4 * fine) << coarse << " " << fine;
+    const BevelGearDimensions d = bevel_gear_dimensions(g);
+    EXPECT_NEAR(r.bbox.lo.z(), 0, 1e-6);
+    EXPECT_NEAR(r.bbox.hi.x(), d.tip_radius, 1e-3);  // tooth 0 on +x, its heel tip circle
+    const Box3 world = Box3::from_corners(Vec3(-20, -20, -1), Vec3(20, 20, 20));
+    EXPECT_LT(step::surface_deviation(step::lower_exact(s, world, {}), s, 0.01), 1e-3);
+  }
 }
 
 TEST(ToBrep, RackIsAPrismOfItsOutline) {

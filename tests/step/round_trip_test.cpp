@@ -303,10 +303,6 @@ const char* open_point(const Case& c) {
   if (c.label == "socket_head_cap_screw_length50_size24")
     return "socket head cap screw M24 x 50: OCCT's fuse of the thread fails, and the mesh "
            "written instead reads back 0.54 % under the field's volume (crease chamfers)";
-  if (c.label == "bevel_gear_pair_defaults")
-    return "bevel gear pair (defaults): the wheel's mesh-based body reads back 0.54 % under the "
-           "field's volume (2046.2 mm3 against 2057.4): the tooth edges' crease chamfers, which "
-           "volume balancing leaves alone";
   return nullptr;
 }
 

@@ -264,7 +264,7 @@ const NodeKindInfo kTable[] = {
      Arity::Leaf, 0, kMeshed},
     {NodeKind::BevelGear, "bevel_gear",
      "straight bevel gear about z, back on z = 0, apex up (spherical involute teeth)", kBevel,
-     Arity::Leaf, 0, kMeshed},
+     Arity::Leaf, 0, kStepChecked},
 };
 
 std::string number_text(double v) {

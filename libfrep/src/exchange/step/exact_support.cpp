@@ -103,6 +103,8 @@ bool step_check(const Shape& s) {
       const Box3 b = field::bounds(s.child(0));
       return b.is_bounded() && b.lo.x() > 0 && b.size().z() < s.param("pitch");
     }
+    case NodeKind::BevelGear:
+      return bevel_gear_lowers(s);
     case NodeKind::RoundUnion:
     case NodeKind::RoundIntersection:
     case NodeKind::RoundDifference:

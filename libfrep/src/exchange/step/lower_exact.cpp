@@ -331,6 +331,8 @@ class Lowerer {
         return lower_gear(s);
       case NodeKind::Rack:
         return lower_rack(s);
+      case NodeKind::BevelGear:
+        return lower_bevel_gear(s);
       default:
         break;
     }

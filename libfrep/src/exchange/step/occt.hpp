@@ -33,6 +33,9 @@ TopoDS_Shape lower_exact(const model::Shape& s, const Box3& world, const Substit
 TopoDS_Shape lower_gear(const model::Shape& gear);
 /// A Rack node as a prism of its outline (lower_gear.cpp).
 TopoDS_Shape lower_rack(const model::Shape& rack);
+/// A BevelGear node as a solid sewn from its cones' faces (lower_bevel.cpp). Throws
+/// Error(Unsupported) where bevel_gear_lowers() is false.
+TopoDS_Shape lower_bevel_gear(const model::Shape& gear);
 
 /// A closed solid of one planar face per triangle of `mesh` (closed, outward oriented, shared
 /// vertices), with coplanar neighbours merged when `merge_coplanar`. Throws Error(Evaluation)

@@ -41,6 +41,10 @@ bool step_check(const model::Shape& s);
 std::vector<MeshPart> plan_mesh_parts(const model::Shape& body, const std::string& name,
                                       BrepMode mode, const Box3& world);
 
+/// True when the BevelGear node `s` has an exact lowering (lower_bevel.cpp): its tooth outline
+/// keeps within its half pitch and its tip cone opens by less than 90 degrees.
+bool bevel_gear_lowers(const model::Shape& s);
+
 /// True for the booleans lowered as OCCT booleans: Union, Intersection, Difference and their
 /// R-function forms (the same solids).
 bool is_sharp_boolean(model::NodeKind k);
