@@ -310,6 +310,7 @@ class Lowerer {
       case NodeKind::RUnion:
       case NodeKind::RIntersection:
       case NodeKind::RDifference:
+        if (const TopoDS_Shape p = lower_prism_boolean(s); !p.IsNull()) return p;
         return sharp_boolean(s, world);
       case NodeKind::Translate:
       case NodeKind::Rotate:

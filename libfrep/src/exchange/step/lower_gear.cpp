@@ -2,12 +2,17 @@
 // Exact gears and racks: the outline of gear_geometry.hpp as edges (B-splines interpolating the
 // exact involute and fillet points, circular tip and root arcs, straight flanks), a planar face,
 // and a prism (spur, rack) or a pipe shell whose section turns with a helix (helical gears).
+// Booleans of such prisms (a ring gear's tooth spaces, a gear's bore) are made in the plane of
+// their sections and extruded once.
 #include <BRepAdaptor_Surface.hxx>
+#include <BRepAlgoAPI_Common.hxx>
+#include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
+#include <BRepCheck_Analyzer.hxx>
 #include <BRepLib.hxx>
 #include <BRepOffsetAPI_MakePipeShell.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
@@ -20,6 +25,7 @@
 #include <GeomAPI_ProjectPointOnCurve.hxx>
 #include <Geom_Curve.hxx>
 #include <Geom_CylindricalSurface.hxx>
+#include <ShapeUpgrade_UnifySameDomain.hxx>
 #include <TColgp_Array1OfPnt.hxx>
 #include <TColgp_HArray1OfPnt.hxx>
 #include <TopExp_Explorer.hxx>
@@ -29,6 +35,8 @@
 #include <cmath>
 #include <gp_Circ.hxx>
 #include <iterator>
+#include <memory>
+#include <optional>
 
 #include "frep/error.hpp"
 #include "frep/model/gear.hpp"
@@ -137,7 +145,144 @@ TopoDS_Shape twisted(const TopoDS_Face& f, double height, double k, double radiu
   return pipe.Shape();
 }
 
+// A solid that is a section at z = 0 (planar faces) swept along z from z0 to z1.
+struct ZPrism {
+  TopoDS_Shape section;
+  double z0 = 0, z1 = 0;
+};
+
+// The z-range of `s` when it is a prism along z that z_prism() can make: a cylinder, a spur
+// gear, a rack, those moved or turned about z, and booleans of prisms whose ranges allow it
+// (a union's or an intersection's operands over one range, a difference's tools over at least
+// its first operand's).
+std::optional<std::pair<double, double>> z_range(const model::Shape& s) {
+  using model::NodeKind;
+  switch (s.kind()) {
+    case NodeKind::Cylinder:
+      return std::pair{0.0, s.param("h")};
+    case NodeKind::InvoluteGear:
+      if (s.param("helix_angle") != 0) return std::nullopt;
+      return std::pair{0.0, s.param("thickness")};
+    case NodeKind::Rack:
+      return std::pair{0.0, s.param("thickness")};
+    case NodeKind::Translate: {
+      const auto r = z_range(s.child(0));
+      if (!r) return std::nullopt;
+      return std::pair{r->first + s.param("z"), r->second + s.param("z")};
+    }
+    case NodeKind::Rotate:
+      if (s.param("ax") != 0 || s.param("ay") != 0) return std::nullopt;
+      return z_range(s.child(0));
+    case NodeKind::Union:
+    case NodeKind::RUnion:
+    case NodeKind::Intersection:
+    case NodeKind::RIntersection:
+    case NodeKind::Difference:
+    case NodeKind::RDifference: {
+      const bool difference = s.kind() == NodeKind::Difference || s.kind() == NodeKind::RDifference;
+      const auto first = z_range(s.child(0));
+      if (!first) return std::nullopt;
+      for (std::size_t i = 1; i < s.children().size(); ++i) {
+        const auto r = z_range(s.child(i));
+        if (!r) return std::nullopt;
+        const double tol = 1e-12 * (1 + std::abs(first->first) + std::abs(first->second));
+        const bool same =
+            std::abs(r->first - first->first) <= tol && std::abs(r->second - first->second) <= tol;
+        const bool covers = r->first <= first->first + tol && r->second >= first->second - tol;
+        if (difference ? !covers : !same) return std::nullopt;
+      }
+      return first;
+    }
+    default:
+      return std::nullopt;
+  }
+}
+
+TopoDS_Shape section_boolean(model::NodeKind kind, const TopoDS_Shape& object,
+                             const std::vector<TopoDS_Shape>& tools) {
+  using model::NodeKind;
+  TopTools_ListOfShape args, tls;
+  args.Append(object);
+  for (const TopoDS_Shape& t : tools) tls.Append(t);
+  std::unique_ptr<BRepAlgoAPI_BooleanOperation> op;
+  if (kind == NodeKind::Union || kind == NodeKind::RUnion)
+    op = std::make_unique<BRepAlgoAPI_Fuse>();
+  else if (kind == NodeKind::Difference || kind == NodeKind::RDifference)
+    op = std::make_unique<BRepAlgoAPI_Cut>();
+  else
+    op = std::make_unique<BRepAlgoAPI_Common>();
+  op->SetArguments(args);
+  op->SetTools(tls);
+  op->SetRunParallel(false);
+  op->Build();
+  if (!op->IsDone() || op->HasErrors()) failed("boolean of gear sections");
+  return op->Shape();
+}
+
+// The section of a shape z_range() accepts, in the plane z = 0, and its range.
+ZPrism z_prism(const model::Shape& s) {
+  using model::NodeKind;
+  switch (s.kind()) {
+    case NodeKind::Cylinder: {
+      const gp_Circ c(gp::XOY(), s.param("r"));
+      const TopoDS_Wire w = BRepBuilderAPI_MakeWire(BRepBuilderAPI_MakeEdge(c));
+      return {BRepBuilderAPI_MakeFace(gp_Pln(gp::XOY()), w, true).Face(), 0, s.param("h")};
+    }
+    case NodeKind::InvoluteGear:
+      return {
+          outline_face(model::gear_profile_segments(model::gear_profile(s), kFlankSamples), true),
+          0, s.param("thickness")};
+    case NodeKind::Rack:
+      return {
+          outline_face(model::rack_profile_segments(model::rack_profile(s), kFlankSamples), false),
+          0, s.param("thickness")};
+    case NodeKind::Translate:
+    case NodeKind::Rotate: {
+      ZPrism p = z_prism(s.child(0));
+      gp_Trsf t;
+      if (s.kind() == NodeKind::Translate) {
+        t.SetTranslation(gp_Vec(s.param("x"), s.param("y"), 0));
+        p.z0 += s.param("z");
+        p.z1 += s.param("z");
+      } else {
+        const double sign = s.param("az") > 0 ? 1 : -1;
+        t.SetRotation(gp::OZ(), sign * s.param("angle") * kPi / 180);
+      }
+      p.section = BRepBuilderAPI_Transform(p.section, t, true).Shape();
+      return p;
+    }
+    default: {
+      ZPrism first = z_prism(s.child(0));
+      std::vector<TopoDS_Shape> tools;
+      for (std::size_t i = 1; i < s.children().size(); ++i)
+        tools.push_back(z_prism(s.child(i)).section);
+      if (!tools.empty()) first.section = section_boolean(s.kind(), first.section, tools);
+      return first;
+    }
+  }
+}
+
 }  // namespace
+
+TopoDS_Shape lower_prism_boolean(const model::Shape& s) {
+  if (s.children().size() < 2 || !z_range(s)) return {};
+  const ZPrism p = z_prism(s);
+  // The boolean's pieces of one plane back into as few faces as their outline allows.
+  ShapeUpgrade_UnifySameDomain unify(p.section, true, true, false);
+  unify.Build();
+  const TopoDS_Shape section = unify.Shape();
+  std::vector<TopoDS_Solid> solids;
+  gp_Trsf up;
+  up.SetTranslation(gp_Vec(0, 0, p.z0));
+  for (TopExp_Explorer f(section, TopAbs_FACE); f.More(); f.Next()) {
+    const TopoDS_Shape face = BRepBuilderAPI_Transform(f.Current(), up, true).Shape();
+    const TopoDS_Shape solid = prism(TopoDS::Face(face), p.z1 - p.z0);
+    if (solid.ShapeType() != TopAbs_SOLID) return {};
+    solids.push_back(TopoDS::Solid(solid));
+  }
+  if (solids.size() != 1) return {};
+  return solids[0];
+}
 
 TopoDS_Shape lower_gear(const model::Shape& s) {
   const model::GearProfile g = model::gear_profile(s);
