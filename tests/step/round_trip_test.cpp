@@ -81,6 +81,8 @@ const std::map<std::string, std::vector<parts::Values>>& extremes() {
       {"rack", {{{"teeth", 1}, {"pressure_angle", 35}, {"clearance", 0.1}}}},
       {"gear_pair", {{{"helix_angle", 20}}}},
       {"internal_gear", {{{"teeth", 20}}, {{"pressure_angle", 10}, {"teeth", 100}}}},
+      {"bevel_gear", {{{"flank", 1}, {"teeth", 4}, {"pitch_angle", 20}, {"bore", 0}}}},
+      {"bevel_gear_pair", {{{"shaft_angle", 150}, {"teeth1", 20}, {"teeth2", 20}}}},
       {"hex_bolt",
        {{{"size", 3}, {"length", 4}}, {{"size", 24}, {"length", 60}}, {{"left_hand", 1}}}},
       {"hex_nut", {{{"size", 3}}, {{"size", 24}, {"left_hand", 1}}}},

@@ -262,10 +262,20 @@ ZPrism z_prism(const model::Shape& s) {
   }
 }
 
+// True when a gear's or a rack's outline is among the sections of `s`.
+bool has_gear(const model::Shape& s) {
+  if (s.kind() == model::NodeKind::InvoluteGear || s.kind() == model::NodeKind::Rack) return true;
+  return std::any_of(s.children().begin(), s.children().end(),
+                     [](const model::Shape& c) { return has_gear(c); });
+}
+
 }  // namespace
 
 TopoDS_Shape lower_prism_boolean(const model::Shape& s) {
-  if (s.children().size() < 2 || !z_range(s)) return {};
+  // Only where a gear's outline is cut: other prisms' 3D booleans are cheap, and their faces
+  // (seams, splits) are the ones the booleans after them were tried with (the fuse of an M24
+  // bolt's thread to its shank fails on the planar cut's under-head ring).
+  if (s.children().size() < 2 || !has_gear(s) || !z_range(s)) return {};
   const ZPrism p = z_prism(s);
   // The boolean's pieces of one plane back into as few faces as their outline allows.
   ShapeUpgrade_UnifySameDomain unify(p.section, true, true, false);

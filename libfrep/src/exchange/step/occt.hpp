@@ -33,10 +33,11 @@ TopoDS_Shape lower_exact(const model::Shape& s, const Box3& world, const Substit
 TopoDS_Shape lower_gear(const model::Shape& gear);
 /// A Rack node as a prism of its outline (lower_gear.cpp).
 TopoDS_Shape lower_rack(const model::Shape& rack);
-/// A boolean of prisms along z (cylinders, spur gears, racks, moved and turned about z) over
-/// ranges that make it one (a ring gear's tooth spaces cut from its rim, a gear's bore) as the
-/// prism of the boolean of their sections: one planar boolean instead of a 3D one
-/// (lower_gear.cpp). A null shape for anything else, and when the section is not one face.
+/// A boolean of prisms along z (cylinders, spur gears, racks, moved and turned about z), at
+/// least one of them a gear or a rack, over ranges that make it one (a ring gear's tooth spaces
+/// cut from its rim, a gear's bore) as the prism of the boolean of their sections: one planar
+/// boolean instead of a 3D one (lower_gear.cpp). A null shape for anything else, and when the
+/// section is not one face.
 TopoDS_Shape lower_prism_boolean(const model::Shape& s);
 /// A BevelGear node as a solid sewn from its cones' faces (lower_bevel.cpp). Throws
 /// Error(Unsupported) where bevel_gear_lowers() is false.
