@@ -81,6 +81,8 @@ const std::map<std::string, std::vector<parts::Values>>& extremes() {
       {"rack", {{{"teeth", 1}, {"pressure_angle", 35}, {"clearance", 0.1}}}},
       {"gear_pair", {{{"helix_angle", 20}}}},
       {"internal_gear", {{{"teeth", 20}}, {{"pressure_angle", 10}, {"teeth", 100}}}},
+      {"bevel_gear", {{{"flank", 1}, {"teeth", 4}, {"pitch_angle", 20}, {"bore", 0}}}},
+      {"bevel_gear_pair", {{{"shaft_angle", 150}, {"teeth1", 20}, {"teeth2", 20}}}},
       {"hex_bolt",
        {{{"size", 3}, {"length", 4}}, {{"size", 24}, {"length", 60}}, {{"left_hand", 1}}}},
       {"hex_nut", {{{"size", 3}}, {{"size", 24}, {"left_hand", 1}}}},
@@ -299,11 +301,7 @@ FieldMeasure field_measure(const model::Shape& s) {
 // Cases that fail today, each an open point of the STEP round-trip work, skipped with the reason
 // so the run shows them (a case that starts passing should leave this list; FREP_RUN_OPEN_POINTS=1
 // runs them).
-const char* open_point(const Case& c) {
-  if (c.label == "bevel_gear_pair_defaults")
-    return "bevel gear pair (defaults): the wheel's mesh-based body reads back 0.54 % under the "
-           "field's volume (2046.2 mm3 against 2057.4): the tooth edges' crease chamfers, which "
-           "volume balancing leaves alone";
+const char* open_point([[maybe_unused]] const Case& c) {
   return nullptr;
 }
 

@@ -314,6 +314,7 @@ class Lowerer {
       case NodeKind::RUnion:
       case NodeKind::RIntersection:
       case NodeKind::RDifference:
+        if (const TopoDS_Shape p = lower_prism_boolean(s); !p.IsNull()) return p;
         return sharp_boolean(s, world);
       case NodeKind::Translate:
       case NodeKind::Rotate:
@@ -335,6 +336,8 @@ class Lowerer {
         return lower_gear(s);
       case NodeKind::Rack:
         return lower_rack(s);
+      case NodeKind::BevelGear:
+        return lower_bevel_gear(s);
       default:
         break;
     }
