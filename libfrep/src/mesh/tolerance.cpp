@@ -215,8 +215,10 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
   const bool repairable = options.sharp_features && options.region.is_empty();
   // A feature thinner than the cell falls between the grid points in some places and not in
   // others (a chain's bushings at 1/80 of its length lost 70 % of their volume, and nothing on
-  // the mesh shows it): the cell is halved while the mesh at half of it has other pieces or
-  // another volume. Cells under 2 x tolerance sample every feature the tolerance keeps.
+  // the mesh shows it): the cell is halved while the mesh at half of it has another volume.
+  // Not on its pieces: bodies closer than 2 x tolerance may fuse (a bearing's balls and races,
+  // 3 um apart, part only at cells of microns). Cells under 2 x tolerance sample every feature
+  // the tolerance keeps.
   TriMesh first;  // the mesh at h, when the check made it
   for (int k = 0; k < kFeatureHalvings && h > 2 * tolerance; ++k) {
     TriMesh finer;
@@ -232,7 +234,7 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
     const double v = signed_volume(first), vf = signed_volume(finer);
     const double allowed =
         std::max(kFeatureVolumeShare * std::abs(vf), 0.5 * surface_area(finer) * tolerance);
-    if (connected_pieces(first) == connected_pieces(finer) && std::abs(vf - v) <= allowed) break;
+    if (std::abs(vf - v) <= allowed) break;
     h /= 2;
     first = std::move(finer);
   }
