@@ -29,24 +29,32 @@ inline mesh::TriMesh rounded_to_float(const mesh::TriMesh& m) {
   return r;
 }
 
-/// Pieces of the mesh connected through its triangles' corners (unused vertices not counted).
+/// Pieces of the mesh connected through its triangles' corners (unused vertices not counted),
+/// by a flood fill over the triangles: another method than the library's union-find, so that the
+/// tests check it.
 inline std::size_t connected_pieces(const mesh::TriMesh& m) {
-  std::vector<std::uint32_t> parent(m.vertices.size());
-  for (std::uint32_t i = 0; i < parent.size(); ++i) parent[i] = i;
-  const auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  std::vector<bool> used(m.vertices.size(), false);
-  for (const auto& t : m.triangles) {
-    parent[find(t[1])] = find(t[0]);
-    parent[find(t[2])] = find(t[0]);
-    used[t[0]] = used[t[1]] = used[t[2]] = true;
+  std::vector<std::vector<std::size_t>> around(m.vertices.size());
+  for (std::size_t i = 0; i < m.triangles.size(); ++i)
+    for (const std::uint32_t v : m.triangles[i]) around[v].push_back(i);
+  std::vector<bool> seen(m.triangles.size(), false);
+  std::size_t pieces = 0;
+  for (std::size_t start = 0; start < m.triangles.size(); ++start) {
+    if (seen[start]) continue;
+    ++pieces;
+    std::vector<std::size_t> stack{start};
+    seen[start] = true;
+    while (!stack.empty()) {
+      const std::size_t t = stack.back();
+      stack.pop_back();
+      for (const std::uint32_t v : m.triangles[t])
+        for (const std::size_t u : around[v])
+          if (!seen[u]) {
+            seen[u] = true;
+            stack.push_back(u);
+          }
+    }
   }
-  std::size_t n = 0;
-  for (std::uint32_t i = 0; i < parent.size(); ++i)
-    if (used[i] && find(i) == i) ++n;
-  return n;
+  return pieces;
 }
 
 }  // namespace frep::test

@@ -18,9 +18,11 @@ namespace frep::mesh::detail {
 // mean normal by the mean signed distance of its triangles from the surface (|F| / |grad F| at the
 // edge midpoints, area-weighted), which cancels the sag to first order: the volume
 // comes out within a few hundredths of a percent and the largest deviation falls (the centroid
-// sag shrinks by the move, the vertices leave the surface by less). Crease and corner vertices,
-// and points on the faces of a non-empty `region` (caps of a clipped solid), stay put, as do
-// vertices whose move would be under 1e-8 mm (a flat face stays flat). No vertex moves further
+// sag shrinks by the move, the vertices leave the surface by less). A crease vertex moves by the
+// least-squares fit of its curved faces' sags, only in the directions its exact flat faces leave
+// free (crease_move() in the .cpp), so corners between flat faces, and points on the faces of a
+// non-empty `region` (caps of a clipped solid), stay put, as do vertices whose move would be
+// under 1e-8 mm (a flat face stays flat). No vertex moves further
 // than would take a face of its own (measured on the lattice of tenths of its edges) more than
 // `limit` from the surface: on a saddle, where a face's chord lies outside and its neighbours'
 // inside, the full move took a torus 1.2 x its tolerance off. With `as_float`

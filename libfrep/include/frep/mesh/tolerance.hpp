@@ -47,16 +47,16 @@ struct ToleranceStats {
 /// valid like mesh_shape()'s (closed, 2-manifold, outward, free of self-intersections, also
 /// with its coordinates rounded to float): checked whole after decimation, which is redone
 /// within half the bound when it is not, the certified mesh kept as the last resort. Last, the
-/// vertices off creases move by their faces' mean sag (ToleranceStats::volume_balanced), so the
-/// volume is not biased low on convex faces. Throws as mesh_shape() does, and
+/// vertices move by their faces' mean sag (ToleranceStats::volume_balanced; crease vertices
+/// only across their curved faces), so the volume is not biased low on convex faces. Throws as mesh_shape() does, and
 /// Error(InvalidParameter, "tolerance") for a tolerance out of range or one whose mesh would
 /// not fit options.memory_limit (the message names the finest tolerance that fits).
 TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance,
                           const MeshOptions& options = {}, ToleranceStats* stats = nullptr);
 
 /// Moves the vertices of `mesh` (a closed mesh of `shape` whose vertices lie on its surface)
-/// that are off creases by the mean signed distance of their faces from the surface, along
-/// their normal, so the faces' sag no longer takes volume away on convex faces (nor adds it on
+/// by the mean signed distance of their faces from the surface, along their normal (a crease
+/// vertex within its flat faces, across its curved ones), no face further than `limit`, so the faces' sag no longer takes volume away on convex faces (nor adds it on
 /// concave ones): what mesh_to_tolerance() does last, for meshes made otherwise (STEP's
 /// decimated uniform meshes). The moves are kept only when the mesh stays valid and its
 /// deviation (as max_deviation()) is at most `limit` mm or what it was before; returns whether
