@@ -42,6 +42,8 @@ add_library(frep_field
   src/field/sampled_surface.cpp
   src/field/bounds.cpp
   src/field/lower_gear.cpp
+  src/field/lower_distance.cpp
+  src/field/lower_arrays.cpp
 )
 target_link_libraries(frep_field PUBLIC frep_model PRIVATE Boost::boost)
 # errno is never read; without it sqrt can be vectorised (the values are the same). No FMA
