@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The lowering's exact signed Euclidean distances, which offset and shell need for a wall of
 // the asked thickness: per node kind, where the distance is exact (outside, inside or both), and
-// the warning where it is not. Apart from lowering.cpp: the node kinds' fields need none of it.
+// the warning where it is not. Apart from lowering.cpp: only offset and shell use it, and its
+// rules (which kinds and maps keep a distance exact) are a reasoning of their own.
 #include <Eigen/SVD>
 #include <cmath>
 #include <iostream>
