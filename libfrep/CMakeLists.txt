@@ -132,6 +132,8 @@ if(FREP_BUILD_STEP)
     src/exchange/step/exact_support.cpp
     src/exchange/step/lower_bevel.cpp
     src/exchange/step/lower_exact.cpp
+    src/exchange/step/lower_thread.cpp
+    src/exchange/step/surface_check.cpp
     src/exchange/step/lower_gear.cpp
     src/exchange/step/mesh_solid.cpp
     src/exchange/step/step_reader.cpp

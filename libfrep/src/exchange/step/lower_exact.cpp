@@ -2,7 +2,6 @@
 // Exact lowering of the model to an OCCT BRep: primitives (BRepPrimAPI), quadrics as maps of
 // unit solids, affine maps (gp_Trsf / gp_GTrsf), sharp booleans (BRepAlgoAPI), arrays, and
 // helical sweeps (a pipe shell along a helix with a fixed binormal).
-#include <BRepAdaptor_Curve.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
@@ -12,7 +11,6 @@
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakeSolid.hxx>
-#include <BRepBuilderAPI_MakeVertex.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
@@ -21,7 +19,6 @@
 #include <BRepGProp.hxx>
 #include <BRepLProp_SLProps.hxx>
 #include <BRepLib.hxx>
-#include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepOffsetAPI_MakePipeShell.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCone.hxx>
@@ -29,14 +26,12 @@
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepPrimAPI_MakeTorus.hxx>
 #include <BRepTools.hxx>
-#include <BRepTools_WireExplorer.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
 #include <GProp_GProps.hxx>
 #include <Geom2d_Line.hxx>
 #include <Geom_CylindricalSurface.hxx>
-#include <Poly_Triangulation.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
@@ -47,13 +42,11 @@
 #include <TopoDS_Shell.hxx>
 #include <TopoDS_Solid.hxx>
 #include <cmath>
-#include <gp_Circ.hxx>
 #include <gp_Pln.hxx>
 #include <memory>
 
 #include "frep/error.hpp"
 #include "frep/field/bounds.hpp"
-#include "frep/field/gradient_eval.hpp"
 #include "frep/field/tape.hpp"
 #include "frep/model/patterns.hpp"
 #include "frep/model/transforms.hpp"
@@ -277,6 +270,15 @@ TopoDS_Shape quadric(const Shape& s, const Box3& world, int sphere_axis) {
   return apply_affine(unit, m);
 }
 
+// The section of a helical sweep's profile `solid` (bounds `pb`) by the meridian half-plane
+// y = 0, x > 0 (u = x, v = z), which the sweep moves by the screw motion.
+TopoDS_Shape meridian_section(const TopoDS_Shape& solid, const Box3& pb) {
+  const gp_Pln meridian(gp_Ax3(gp_Pnt(0, 0, 0), gp_Dir(0, -1, 0), gp_Dir(1, 0, 0)));
+  const TopoDS_Face plane =
+      BRepBuilderAPI_MakeFace(meridian, pb.lo.x() / 2, pb.hi.x() + 1, pb.lo.z() - 1, pb.hi.z() + 1);
+  return boolean(Bop::Common, plane, {solid});
+}
+
 class Lowerer {
  public:
   Lowerer(const Substitutes& subs, int sphere_axis, bool one_pipe)
@@ -497,11 +499,8 @@ class Lowerer {
     const double pitch = s.param("pitch"), turns = s.param("turns");
     const Shape& profile = s.child(0);
     const Box3 pb = field::bounds(profile);
-    const TopoDS_Shape solid = lower(profile, child_world(s, 0, Box3::infinite()));
-    const gp_Pln meridian(gp_Ax3(gp_Pnt(0, 0, 0), gp_Dir(0, -1, 0), gp_Dir(1, 0, 0)));  // u=x, v=z
-    const TopoDS_Face plane = BRepBuilderAPI_MakeFace(meridian, pb.lo.x() / 2, pb.hi.x() + 1,
-                                                      pb.lo.z() - 1, pb.hi.z() + 1);
-    const TopoDS_Shape section = boolean(Bop::Common, plane, {solid});
+    const TopoDS_Shape section =
+        meridian_section(lower(profile, child_world(s, 0, Box3::infinite())), pb);
 
     const double radius = 0.5 * (pb.lo.x() + pb.hi.x());
     const int whole = int(std::floor(turns + 1e-9));
@@ -560,12 +559,10 @@ class Lowerer {
     return boolean(Bop::Fuse, sweeps[0], {sweeps.begin() + 1, sweeps.end()});
   }
 
-  // The union of `core`, a cylinder about the z axis, with `thread`, a helical sweep about the
-  // same axis (under rotations about it, moves along it and the mirror y -> -y) of whole turns
-  // whose profile crosses the cylinder's radius once, built without a boolean: every turn's
-  // sweep of the profile's outline outside the cylinder (closed by the cylinder's bands between
-  // the turns), the profile's outer part at both ends, and the cylinder's ends beyond the
-  // helix, sewn. Null where that does not apply (the caller fuses the two instead).
+  // The union of `core`, a cylinder about the z axis, with `thread`, a helical sweep about it
+  // (under rotations about it, moves along it and the mirror y -> -y) of whole turns whose
+  // profile crosses the cylinder's radius once: thread_on_core() without a boolean. Null where
+  // that does not apply (the caller fuses the two instead).
   TopoDS_Shape threaded_core(const Shape& core, const Shape& thread) {
     if (!subs_.empty() || one_pipe_) return {};
     // The core: moves along z of a cylinder.
@@ -601,126 +598,19 @@ class Lowerer {
     const Shape& profile = h.child(0);
     const Box3 pb = field::bounds(profile);
     if (!(pb.lo.x() < rc && rc < pb.hi.x())) return {};
-    const TopoDS_Shape solid = lower(profile, child_world(h, 0, Box3::infinite()));
-    const gp_Pln meridian(gp_Ax3(gp_Pnt(0, 0, 0), gp_Dir(0, -1, 0), gp_Dir(1, 0, 0)));
-    const TopoDS_Face plane = BRepBuilderAPI_MakeFace(meridian, pb.lo.x() / 2, pb.hi.x() + 1,
-                                                      pb.lo.z() - 1, pb.hi.z() + 1);
+    const TopoDS_Shape section =
+        meridian_section(lower(profile, child_world(h, 0, Box3::infinite())), pb);
     const TopoDS_Shape outside =
         BRepPrimAPI_MakeBox(gp_Pnt(rc, -1, pb.lo.z() - 2), gp_Pnt(pb.hi.x() + 2, 1, pb.hi.z() + 2))
             .Shape();
-    const TopoDS_Shape cut = boolean(Bop::Common, boolean(Bop::Common, plane, {solid}), {outside});
+    const TopoDS_Shape cut = boolean(Bop::Common, section, {outside});
     TopExp_Explorer fe(cut, TopAbs_FACE);
     if (!fe.More()) return {};
     const TopoDS_Face cap = TopoDS::Face(fe.Current());
     fe.Next();
     if (fe.More()) return {};
-    int wires = 0;
-    for (TopExp_Explorer w(cap, TopAbs_WIRE); w.More(); w.Next()) ++wires;
-    if (wires != 1) return {};
-    // The cap's outline in order; exactly one of its edges lies on the cylinder (x = rc).
-    std::vector<TopoDS_Edge> edges;
-    int on_core = -1;
-    double z_lo = 0, z_hi = 0;
-    for (BRepTools_WireExplorer we(BRepTools::OuterWire(cap)); we.More(); we.Next()) {
-      const TopoDS_Edge e = we.Current();
-      const gp_Pnt a = BRep_Tool::Pnt(TopExp::FirstVertex(e, true));
-      const gp_Pnt b = BRep_Tool::Pnt(TopExp::LastVertex(e, true));
-      const gp_Pnt mid = BRepAdaptor_Curve(e).Value(
-          0.5 * (BRepAdaptor_Curve(e).FirstParameter() + BRepAdaptor_Curve(e).LastParameter()));
-      if (std::abs(a.X() - rc) < 1e-6 && std::abs(b.X() - rc) < 1e-6 &&
-          std::abs(mid.X() - rc) < 1e-6) {
-        if (on_core >= 0) return {};
-        on_core = int(edges.size());
-        z_lo = std::min(a.Z(), b.Z());
-        z_hi = std::max(a.Z(), b.Z());
-      }
-      edges.push_back(e);
-    }
-    if (on_core < 0 || z_hi - z_lo > pitch - 1e-4 || z_hi - z_lo < 1e-6) return {};
-    const double zs = 0.5 * (z_lo + z_hi - pitch);  // the band between turns starts here
-    if (za > zs - 1e-3 || zb < zs + (n + 1) * pitch + 1e-3) return {};
-    // The open outline: up the cylinder from zs, around the outside, up to zs + pitch.
-    BRepBuilderAPI_MakeWire outline;
-    const std::size_t ne = edges.size();
-    std::vector<TopoDS_Edge> rest;  // from the core edge's end around to its start
-    for (std::size_t k = 1; k < ne; ++k) rest.push_back(edges[(on_core + k) % ne]);
-    // The bands between the turns, from the outline's own end vertices along the cylinder.
-    const TopoDS_Vertex v0 = TopExp::FirstVertex(rest.front(), true);
-    const TopoDS_Vertex v1 = TopExp::LastVertex(rest.back(), true);
-    const bool up = BRep_Tool::Pnt(v0).Z() < 0.5 * (z_lo + z_hi);
-    const TopoDS_Vertex w0 = BRepBuilderAPI_MakeVertex(gp_Pnt(rc, 0, up ? zs : zs + pitch));
-    const TopoDS_Vertex w1 = BRepBuilderAPI_MakeVertex(gp_Pnt(rc, 0, up ? zs + pitch : zs));
-    outline.Add(BRepBuilderAPI_MakeEdge(w0, v0).Edge());
-    for (const auto& e : rest) outline.Add(e);
-    outline.Add(BRepBuilderAPI_MakeEdge(v1, w1).Edge());
-    if (!outline.IsDone()) return {};
-
-    const double radius = 0.5 * (pb.lo.x() + pb.hi.x());
-    Handle(Geom_CylindricalSurface) spine_cyl =
-        new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), radius);
-    Handle(Geom2d_Line) line = new Geom2d_Line(gp_Pnt2d(0, 0), gp_Dir2d(2 * kPi, pitch));
-    TopoDS_Edge helix = BRepBuilderAPI_MakeEdge(line, spine_cyl, 0.0, std::hypot(2 * kPi, pitch));
-    BRepLib::BuildCurves3d(helix, 1e-7, GeomAbs_C2, 14, 110);
-    BRepOffsetAPI_MakePipeShell pipe(BRepBuilderAPI_MakeWire(helix).Wire());
-    pipe.SetMode(gp_Dir(0, 0, 1));
-    pipe.SetTolerance(1e-6, 1e-6, 1e-4);
-    pipe.Add(outline.Wire(), false, false);
-    pipe.Build();
-    if (!pipe.IsDone()) return {};
-
-    std::vector<TopoDS_Face> faces;
-    const TopoDS_Shape turn = pipe.Shape();
-    for (int k = 0; k < n; ++k) {
-      gp_Trsf lift;
-      lift.SetTranslation(gp_Vec(0, 0, k * pitch));
-      for (TopExp_Explorer f(turn, TopAbs_FACE); f.More(); f.Next())
-        faces.push_back(TopoDS::Face(f.Current().Moved(TopLoc_Location(lift))));
-    }
-    gp_Trsf top;
-    top.SetTranslation(gp_Vec(0, 0, n * pitch));
-    faces.push_back(cap);
-    faces.push_back(TopoDS::Face(cap.Moved(TopLoc_Location(top))));
-    // The cylinder below the first turn and above the last, in halves (no seam edge), in its
-    // (angle, z) parameters where the helices are lines; the edges at angle 0 split where the
-    // turns' end sections meet them.
-    Handle(Geom_CylindricalSurface) cyl = new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), rc);
-    const auto face_of = [&](const std::vector<gp_Pnt2d>& uv) {
-      BRepBuilderAPI_MakeWire w;
-      for (std::size_t k = 0; k < uv.size(); ++k) {
-        const gp_Pnt2d& a = uv[k];
-        const gp_Pnt2d& b = uv[(k + 1) % uv.size()];
-        Handle(Geom2d_Line) seg = new Geom2d_Line(a, gp_Dir2d(gp_Vec2d(a, b)));
-        TopoDS_Edge e = BRepBuilderAPI_MakeEdge(seg, cyl, 0.0, a.Distance(b));
-        BRepLib::BuildCurves3d(e, 1e-7, GeomAbs_C2, 14, 110);
-        w.Add(e);
-      }
-      BRepBuilderAPI_MakeFace f(cyl, w.Wire(), true);
-      return f.IsDone() ? f.Face() : TopoDS_Face();
-    };
-    const double t = 2 * kPi, hp = pitch / 2, zt = zs + n * pitch;
-    const std::vector<std::vector<gp_Pnt2d>> bands = {
-        {{0, za}, {kPi, za}, {kPi, zs + hp}, {0, zs}},
-        {{kPi, za}, {t, za}, {t, zs}, {t, z_lo}, {t, z_hi}, {t, zs + pitch}, {kPi, zs + hp}},
-        {{0, zt},
-         {kPi, zt + hp},
-         {kPi, zb},
-         {0, zb},
-         {0, zt + pitch},
-         {0, z_hi + n * pitch},
-         {0, z_lo + n * pitch}},
-        {{kPi, zt + hp}, {t, zt + pitch}, {t, zb}, {kPi, zb}}};
-    for (const auto& uv : bands) {
-      const TopoDS_Face f = face_of(uv);
-      if (f.IsNull()) return {};
-      faces.push_back(f);
-    }
-    for (const double z : {za, zb}) {
-      const gp_Circ circle(gp_Ax2(gp_Pnt(0, 0, z), gp_Dir(0, 0, 1)), rc);
-      BRepBuilderAPI_MakeWire w(BRepBuilderAPI_MakeEdge(circle, 0, kPi).Edge(),
-                                BRepBuilderAPI_MakeEdge(circle, kPi, t).Edge());
-      faces.push_back(BRepBuilderAPI_MakeFace(w.Wire(), true).Face());
-    }
-    const TopoDS_Shape joined = sewn_solid(faces, 1e-5);
+    const TopoDS_Shape joined =
+        thread_on_core(cap, rc, za, zb, pitch, n, 0.5 * (pb.lo.x() + pb.hi.x()));
     if (joined.IsNull()) return {};
     return apply_affine(joined, m);
   }
@@ -756,53 +646,6 @@ TopoDS_Shape apply_affine(const TopoDS_Shape& s, const Mat4& m) {
   BRepBuilderAPI_GTransform op(s, g, true);
   if (!op.IsDone()) occt_failed("general affine transform");
   return op.Shape();
-}
-
-double surface_deviation(const TopoDS_Shape& brep, const Shape& model, double deflection,
-                         Vec3* worst) {
-  BRepMesh_IncrementalMesh(brep, deflection, false, 0.5);
-  field::GradientEvaluator field(field::compile(model));
-  std::size_t faces = 0;
-  for (TopExp_Explorer f(brep, TopAbs_FACE); f.More(); f.Next()) ++faces;
-  const int per_face = int(std::max<std::size_t>(200, 60000 / std::max<std::size_t>(faces, 1)));
-  const double step = 1.5 * deflection;
-  double most = 0;
-  for (TopExp_Explorer f(brep, TopAbs_FACE); f.More(); f.Next()) {
-    const TopoDS_Face& face = TopoDS::Face(f.Current());
-    TopLoc_Location loc;
-    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
-    if (tri.IsNull() || !tri->HasUVNodes()) return HUGE_VAL;  // not checked: not known right
-    const BRepAdaptor_Surface surface(face);
-    const bool reversed = face.Orientation() == TopAbs_REVERSED;
-    const int triangles = tri->NbTriangles();
-    for (int i = 1; i <= triangles; i += std::max(1, triangles / per_face)) {
-      // The point of the face at the triangle's centre in (u, v): on the face itself, inside it.
-      int a, b, c;
-      tri->Triangle(i).Get(a, b, c);
-      const gp_XY uv = (tri->UVNode(a).XY() + tri->UVNode(b).XY() + tri->UVNode(c).XY()) / 3;
-      gp_Pnt p;
-      gp_Vec du, dv;
-      surface.D1(uv.X(), uv.Y(), p, du, dv);
-      const Vec3 at(p.X(), p.Y(), p.Z());
-      const field::ValueGradient vg = field.eval(at);
-      const double g = vg.gradient.norm();
-      double d = g > 0 ? std::abs(vg.value) / g : (vg.value == 0 ? 0 : HUGE_VAL);
-      if (d <= most) continue;
-      // The estimate fails where the field jumps (a sweep's end caps) or is flat: a point with
-      // the model's inside a step behind it and its outside a step ahead lies on its surface.
-      const gp_Vec normal = du.Crossed(dv);
-      if (normal.Magnitude() > 0) {
-        const gp_Vec nd = normal.Normalized() * (reversed ? -1.0 : 1.0);
-        const Vec3 n(nd.X(), nd.Y(), nd.Z());
-        if (field.eval(at + step * n).value > 0 && field.eval(at - step * n).value < 0) d = 0;
-      }
-      if (d > most) {
-        most = d;
-        if (worst) *worst = at;
-      }
-    }
-  }
-  return most;
 }
 
 TopoDS_Shape lower_exact(const Shape& s, const Box3& world, const Substitutes& substitutes,

@@ -43,6 +43,15 @@ TopoDS_Shape lower_prism_boolean(const model::Shape& s);
 /// Error(Unsupported) where bevel_gear_lowers() is false.
 TopoDS_Shape lower_bevel_gear(const model::Shape& gear);
 
+/// A cylinder about the z axis (radius `rc`, from z = `za` to `zb`) united with a helical sweep
+/// about it of `n` whole turns of `pitch` along a helix of radius `spine_radius`, sewn without a
+/// boolean (lower_thread.cpp): every turn's sweep of `cap` (the sweep's profile outside the
+/// cylinder, in the half-plane y = 0, x > 0; one face, one wire, one edge on the cylinder),
+/// closed by the cylinder's bands between the turns, `cap` at both ends and the cylinder beyond
+/// the helix. A null shape where that does not apply.
+TopoDS_Shape thread_on_core(const TopoDS_Face& cap, double rc, double za, double zb, double pitch,
+                            int n, double spine_radius);
+
 /// A closed solid of one planar face per triangle of `mesh` (closed, outward oriented, shared
 /// vertices), with coplanar neighbours merged when `merge_coplanar`. Throws Error(Evaluation)
 /// when the result does not pass BRepCheck_Analyzer.
@@ -52,8 +61,8 @@ TopoDS_Shape mesh_to_solid(const mesh::TriMesh& mesh, bool merge_coplanar);
 /// `tolerance` mm), sewn into one shell; a null shape when they do not close one valid solid.
 TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance);
 
-/// How far the faces of `brep` stray from the surface of `model`, sampled on each face at the
-/// (u, v) centres of up to 60000 triangles (spread over every face) of the faces'
+/// How far the faces of `brep` stray from the surface of `model` (surface_check.cpp), sampled on
+/// each face at the (u, v) centres of up to 60000 triangles (spread over every face) of the faces'
 /// triangulations with `deflection` (mm; made when missing, left on the shape): the largest
 /// distance estimate |F| / |∇F| of the model's field, where the field does not change sign
 /// across the face within 1.5 deflections. A wrong boolean result (a bore lost from a nut's
