@@ -37,6 +37,7 @@ add_library(frep_field
   src/field/interval_eval.cpp
   src/field/specialize.cpp
   src/field/gradient_eval.cpp
+  src/field/local_gradient_eval.cpp
   src/field/parametric_rows.cpp
   src/field/parametric_tessellation.cpp
   src/field/sampled_surface.cpp

@@ -28,6 +28,7 @@ frep_add_test_binary(frep_field_tests
   field/tape_test.cpp
   field/interval_eval_test.cpp
   field/specialize_test.cpp
+  field/local_gradient_eval_test.cpp
   field/batch_eval_test.cpp
   field/gradient_eval_test.cpp
   field/paper_equations_test.cpp

@@ -278,6 +278,41 @@ TEST(SampledSurface, value_matches_brute_force_on_torus) {
   }
 }
 
+// Each query starts from the triangle nearest the thread's previous query: the answers must not
+// depend on that. The same points, asked in a shuffled order and each after a far point, give
+// bit-identical values and gradients, and value_and_gradient() gives value() and gradient().
+TEST(SampledSurface, answers_do_not_depend_on_the_previous_query) {
+  const Mesh m = tessellate(model::parametric_torus(10, 3), 48);
+  const SampledSurface s(m.vertices, m.triangles, true);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> coord(-14, 14);
+  std::vector<Vec3> points;
+  // Near the surface (where hints matter most), at a vertex (a tie of several triangles), far.
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 p(coord(rng), coord(rng), 0.3 * coord(rng));
+    points.push_back(p);
+  }
+  for (int i = 0; i < 20; ++i)
+    points.push_back(m.vertices[std::size_t(i) * 37 % m.vertices.size()]);
+  points.push_back({500, -300, 40});
+  std::vector<double> value;
+  std::vector<Vec3> gradient;
+  for (const Vec3& p : points) {
+    value.push_back(s.value(p));
+    gradient.push_back(s.gradient(p));
+  }
+  std::vector<std::size_t> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), rng);
+  for (const std::size_t i : order) {
+    (void)s.value({-400, 250, -90});  // a far query in between: a hint far from points[i]
+    const auto [v, g] = s.value_and_gradient(points[i]);
+    EXPECT_EQ(v, value[i]) << "p = " << points[i].transpose();
+    EXPECT_EQ(g, gradient[i]) << "p = " << points[i].transpose();
+    EXPECT_NEAR(std::abs(v), brute_distance(m, points[i]), 1e-9) << "p = " << points[i].transpose();
+  }
+}
+
 TEST(SampledSurface, value_open_surface_is_unsigned) {
   // The unit square in z = 0, as two triangles.
   const std::vector<Vec3> square = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};

@@ -134,8 +134,8 @@ ValueGradient GradientEvaluator::eval(const Tape& tape, const Vec3& p) {
         const ExternalField& f = *tape.externals[std::size_t(in.imm)];
         const Dual cc = r[in.c];
         const Vec3 q(a.v, b.v, cc.v);
-        const Vec3 g = f.gradient(q);  // chain rule through the coordinate registers
-        o = {f.value(q), g.x() * a.dx + g.y() * b.dx + g.z() * cc.dx,
+        const auto [v, g] = f.value_and_gradient(q);  // chain rule through the coordinates
+        o = {v, g.x() * a.dx + g.y() * b.dx + g.z() * cc.dx,
              g.x() * a.dy + g.y() * b.dy + g.z() * cc.dy,
              g.x() * a.dz + g.y() * b.dz + g.z() * cc.dz};
         break;

@@ -3,6 +3,7 @@
 #include "frep/field/sampled_surface.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -130,6 +131,12 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
 
 }  // namespace
 
+struct SampledSurface::Hit {
+  double d2 = kInf;
+  std::uint32_t slot = 0;  // triangle in tree order
+  Closest closest{Vec3::Zero(), Feature::Face};
+};
+
 struct SampledSurface::Tree {
   // Internal node: count == 0, left child at index + 1, right child at `first`.
   // Leaf: triangles [first, first + count) in tree order.
@@ -137,12 +144,6 @@ struct SampledSurface::Tree {
     Vec3 lo, hi;
     std::uint32_t first = 0;
     std::uint32_t count = 0;
-  };
-
-  struct Hit {
-    double d2 = kInf;
-    std::uint32_t slot = 0;  // triangle in tree order
-    Closest closest{Vec3::Zero(), Feature::Face};
   };
 
   struct BuildItem {
@@ -161,6 +162,8 @@ struct SampledSurface::Tree {
   std::vector<Vec3> vertex_normal;  // angle-weighted, per input vertex
   Box3 box;
   double on_surface_tolerance = 0;
+  // Tells this tree's hints (see closest()) from those of a tree freed before it.
+  std::uint64_t id = 0;
 
   Tree(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles);
 
@@ -175,6 +178,8 @@ struct SampledSurface::Tree {
 
 SampledSurface::Tree::Tree(const std::vector<Vec3>& vertices,
                            const std::vector<Triangle>& triangles) {
+  static std::atomic<std::uint64_t> next_id{1};
+  id = next_id.fetch_add(1, std::memory_order_relaxed);
   for (const Vec3& v : vertices) box = box.united({v, v});
   on_surface_tolerance = 1e-10 * std::max(box.size().norm(), 1e-300);
 
@@ -321,8 +326,30 @@ std::uint32_t SampledSurface::Tree::build(std::vector<BuildItem>& items, std::ui
   return index;
 }
 
-SampledSurface::Tree::Hit SampledSurface::Tree::closest(const Vec3& p) const {
+SampledSurface::Hit SampledSurface::Tree::closest(const Vec3& p) const {
+  // Queries come in runs along a surface (a mesher's samples, a decimation's triangles): the
+  // triangle nearest the thread's last query bounds this one's distance before the descent,
+  // which then skips nearly every box. So that the answer does not depend on the hint, ties go
+  // to the lowest slot and a box is opened while it may hold a triangle as near as the best
+  // (its distance within `slack` of the best's, more than the rounding of either).
+  struct Hint {
+    std::uint64_t tree = 0;
+    std::uint32_t slot = 0;
+  };
+  thread_local Hint hint;
   Hit best;
+  double open_d2 = kInf;  // boxes nearer than this are opened
+  const double slack = 1e-12 * (p.cwiseAbs().maxCoeff() + box.size().maxCoeff());
+  auto offer = [&](std::uint32_t s) {
+    const Closest c = closest_on_triangle(p, corners[s], degenerate[s] != 0);
+    const double d2 = (p - c.point).squaredNorm();
+    if (d2 < best.d2 || (d2 == best.d2 && s < best.slot)) {
+      best = {d2, s, c};
+      const double d = std::sqrt(d2) + slack;
+      open_d2 = d * d;
+    }
+  };
+  if (hint.tree == id && hint.slot < corners.size()) offer(hint.slot);
   struct Pending {
     std::uint32_t node;
     double d2;
@@ -332,7 +359,7 @@ SampledSurface::Tree::Hit SampledSurface::Tree::closest(const Vec3& p) const {
   stack[top++] = {0, box_distance2(nodes[0].lo, nodes[0].hi, p)};
   while (top > 0) {
     const Pending next = stack[--top];
-    if (next.d2 >= best.d2) continue;
+    if (next.d2 > open_d2) continue;
     std::uint32_t index = next.node;
     // Walk down toward the nearer child, leaving the farther one on the stack.
     while (nodes[index].count == 0) {
@@ -344,8 +371,8 @@ SampledSurface::Tree::Hit SampledSurface::Tree::closest(const Vec3& p) const {
         std::swap(near, far);
         std::swap(near_d2, far_d2);
       }
-      if (far_d2 < best.d2) stack[top++] = {far, far_d2};
-      if (near_d2 >= best.d2) {
+      if (far_d2 <= open_d2) stack[top++] = {far, far_d2};
+      if (near_d2 > open_d2) {
         index = std::numeric_limits<std::uint32_t>::max();
         break;
       }
@@ -353,12 +380,9 @@ SampledSurface::Tree::Hit SampledSurface::Tree::closest(const Vec3& p) const {
     }
     if (index == std::numeric_limits<std::uint32_t>::max()) continue;
     const Node& leaf = nodes[index];
-    for (std::uint32_t s = leaf.first; s < leaf.first + leaf.count; ++s) {
-      const Closest c = closest_on_triangle(p, corners[s], degenerate[s] != 0);
-      const double d2 = (p - c.point).squaredNorm();
-      if (d2 < best.d2) best = {d2, s, c};
-    }
+    for (std::uint32_t s = leaf.first; s < leaf.first + leaf.count; ++s) offer(s);
   }
+  if (best.d2 < kInf) hint = {id, best.slot};
   return best;
 }
 
@@ -420,7 +444,10 @@ SampledSurface::~SampledSurface() = default;
 double SampledSurface::value(const Vec3& p) const {
   // Far away (or undefined) is outside; keeps the query loop away from inf/NaN comparisons.
   if (!p.allFinite()) return kInf;
-  const Tree::Hit hit = tree_->closest(p);
+  return value_at(p, tree_->closest(p));
+}
+
+double SampledSurface::value_at(const Vec3& p, const Hit& hit) const {
   // Beyond ~1e154 mm squared distances overflow and nothing is found; the distance to the box
   // centre is then right to far better than a part in 1e100, and such a point is outside.
   if (!(hit.d2 < kInf)) return (p - tree_->box.center()).stableNorm();
@@ -440,7 +467,16 @@ Interval SampledSurface::interval(const Box3& box) const {
 
 Vec3 SampledSurface::gradient(const Vec3& p) const {
   if (!p.allFinite()) return Vec3::Zero();
-  const Tree::Hit hit = tree_->closest(p);
+  return gradient_at(p, tree_->closest(p));
+}
+
+std::pair<double, Vec3> SampledSurface::value_and_gradient(const Vec3& p) const {
+  if (!p.allFinite()) return {kInf, Vec3::Zero()};
+  const Hit hit = tree_->closest(p);
+  return {value_at(p, hit), gradient_at(p, hit)};
+}
+
+Vec3 SampledSurface::gradient_at(const Vec3& p, const Hit& hit) const {
   if (!(hit.d2 < kInf)) return (p - tree_->box.center()).stableNormalized();
   const Vec3 away = p - hit.closest.point;
   const double d = away.norm();

@@ -35,7 +35,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "frep/field/gradient_eval.hpp"
+#include "frep/field/local_gradient_eval.hpp"
 #include "parallel_for.hpp"
 #include "sharpen_workspace.hpp"
 #include "triangle_intersection.hpp"
@@ -72,7 +72,7 @@ class Repairer {
   Repairer(TriMesh& mesh, const std::shared_ptr<const field::Tape>& tape,
            const CreaseRepairOptions& o)
       : m_(mesh),
-        eval_(tape),
+        eval_(tape, field::LocalGradientEvaluator::cell_for(bounding_box(mesh))),
         o_(o),
         job_{o.cancel, "mesh_to_tolerance"},
         cell_(o.index_cell > 0 ? o.index_cell : o.h) {}
@@ -653,7 +653,7 @@ class Repairer {
   }
 
   TriMesh& m_;
-  field::GradientEvaluator eval_;
+  field::LocalGradientEvaluator eval_;
   const CreaseRepairOptions& o_;
   const CancelFlag job_;
   CreaseRepairStats stats_;

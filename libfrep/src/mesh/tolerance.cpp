@@ -16,7 +16,7 @@
 #include "float_rounding.hpp"
 #include "frep/error.hpp"
 #include "frep/field/bounds.hpp"
-#include "frep/field/gradient_eval.hpp"
+#include "frep/field/local_gradient_eval.hpp"
 #include "frep/field/tape.hpp"
 #include "frep/mesh/decimate.hpp"
 #include "frep/mesh/validate.hpp"
@@ -57,12 +57,17 @@ constexpr int kOutputLattice = 10;
 // Triangles per chunk of the parallel measure.
 constexpr std::size_t kChunk = 2048;
 
+// The cell of the specialised tapes that evaluate a mesh's samples.
+double local_cell(const TriMesh& m) {
+  return field::LocalGradientEvaluator::cell_for(bounding_box(m));
+}
+
 // Distance of a point to the surface by the field, or to the faces of the clip region for a
 // point on a cap of the clipped solid.
 class FieldDistance {
  public:
-  FieldDistance(std::shared_ptr<const field::Tape> tape, const Box3& region)
-      : eval_(std::move(tape)), region_(region) {}
+  FieldDistance(std::shared_ptr<const field::Tape> tape, const Box3& region, double cell)
+      : eval_(std::move(tape), cell), region_(region) {}
   double operator()(const Vec3& p) {
     const field::ValueGradient vg = eval_.eval(p);
     const double g = vg.gradient.norm();
@@ -75,7 +80,7 @@ class FieldDistance {
   }
 
  private:
-  field::GradientEvaluator eval_;
+  field::LocalGradientEvaluator eval_;
   Box3 region_;
 };
 
@@ -97,7 +102,8 @@ Deviation measure(const std::shared_ptr<const field::Tape>& tape, const TriMesh&
   const std::size_t chunks = (m.triangles.size() + kChunk - 1) / kChunk;
   threads = unsigned(std::clamp<std::size_t>(chunks, 1, threads));
   std::vector<FieldDistance> distance;
-  for (unsigned t = 0; t < threads; ++t) distance.emplace_back(tape, region);
+  const double cell = local_cell(m);
+  for (unsigned t = 0; t < threads; ++t) distance.emplace_back(tape, region, cell);
   std::vector<Deviation> part(threads);
   std::atomic<bool> stop{false};
   const detail::CancelFlag flag{cancel, "mesh_to_tolerance"};
@@ -312,7 +318,7 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
   const std::size_t uniform_triangles = mesh.triangles.size();
   progress(0.7);
 
-  FieldDistance distance(tape, options.region);
+  FieldDistance distance(tape, options.region, local_cell(mesh));
   DecimateOptions d;
   d.surface_distance = [&](const Vec3& p) { return distance(p); };
   d.bound_surface_distance = true;

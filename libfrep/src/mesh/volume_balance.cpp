@@ -9,7 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "float_rounding.hpp"
-#include "frep/field/gradient_eval.hpp"
+#include "frep/field/local_gradient_eval.hpp"
 #include "parallel_for.hpp"
 #include "triangle_intersection.hpp"
 #include "triangle_samples.hpp"
@@ -50,7 +50,7 @@ constexpr double kLeastMove = 1e-8;
 
 // Signed first-order distance to the surface (negative inside); 0 for a point nearer a face of
 // `region` than the surface (a cap, which is flat and exact) or where the field has no gradient.
-double signed_distance(field::GradientEvaluator& eval, const Box3& region, const Vec3& p) {
+double signed_distance(field::LocalGradientEvaluator& eval, const Box3& region, const Vec3& p) {
   const field::ValueGradient vg = eval.eval(p);
   const double g = vg.gradient.norm();
   if (!(g > 0) || !std::isfinite(vg.value)) return 0;
@@ -110,7 +110,7 @@ Vec3 crease_move(std::span<const std::uint32_t> faces, const std::vector<Vec3>& 
 // surface is another one: the midpoint of a cylinder's chord on its cap lies on the cap (F = 0)
 // while it sags inside the cylinder, which only a march along the normal to where F changes
 // sign finds. Else, or when that finds no change, the first-order distance.
-double face_distance(field::GradientEvaluator& eval, const Box3& region, const Vec3& p,
+double face_distance(field::LocalGradientEvaluator& eval, const Box3& region, const Vec3& p,
                      const Vec3& n, double reach) {
   const field::ValueGradient vg = eval.eval(p);
   const double g = vg.gradient.norm();
@@ -181,8 +181,9 @@ TriMesh balance_volume(const TriMesh& mesh, const std::shared_ptr<const field::T
 
   const std::size_t chunks = (nt + kChunk - 1) / kChunk;
   threads = unsigned(std::clamp<std::size_t>(chunks, 1, threads));
-  std::vector<field::GradientEvaluator> eval;
-  for (unsigned t = 0; t < threads; ++t) eval.emplace_back(tape);
+  std::vector<field::LocalGradientEvaluator> eval;
+  const double cell = field::LocalGradientEvaluator::cell_for(bounding_box(mesh));
+  for (unsigned t = 0; t < threads; ++t) eval.emplace_back(tape, cell);
   const CancelFlag flag{cancel, "mesh_to_tolerance"};
   // The triangles around each vertex.
   std::vector<std::uint32_t> fan_start(nv + 1, 0), fan(3 * nt);

@@ -3,6 +3,8 @@
 // tessellated parametric surface). A tape calls it through Op::External.
 #pragma once
 
+#include <utility>
+
 #include "frep/field/interval.hpp"
 #include "frep/geometry.hpp"
 
@@ -19,6 +21,11 @@ class ExternalField {
   virtual Interval interval(const Box3& box) const;
   /// ∇F at p; default: central differences.
   virtual Vec3 gradient(const Vec3& p) const;
+  /// F and ∇F at p together; default: value() and gradient(). A field whose two share one
+  /// costly query (a closest point) answers both from it.
+  virtual std::pair<double, Vec3> value_and_gradient(const Vec3& p) const {
+    return {value(p), gradient(p)};
+  }
   /// A box holding the solid (where F < 0).
   virtual Box3 bounds() const = 0;
 };

@@ -35,6 +35,8 @@ class SampledSurface final : public ExternalField {
   /// Unit direction away from the nearest surface point (toward outside when closed()); the
   /// pseudo-normal of the nearest feature when p lies on the surface.
   Vec3 gradient(const Vec3& p) const override;
+  /// value() and gradient() from one closest-point query.
+  std::pair<double, Vec3> value_and_gradient(const Vec3& p) const override;
   /// The box of the vertices.
   Box3 bounds() const override;
   /// True when value() is a signed distance.
@@ -42,6 +44,9 @@ class SampledSurface final : public ExternalField {
 
  private:
   struct Tree;
+  struct Hit;
+  double value_at(const Vec3& p, const Hit& hit) const;
+  Vec3 gradient_at(const Vec3& p, const Hit& hit) const;
   std::unique_ptr<Tree> tree_;
   bool closed_;
 };
