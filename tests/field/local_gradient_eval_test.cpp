@@ -12,7 +12,6 @@
 
 #include "frep/field.hpp"
 #include "frep/model.hpp"
-#include "frep/parts/samples.hpp"
 #include "util/field_checks.hpp"
 #include "util/shapes.hpp"
 
@@ -22,25 +21,7 @@ namespace {
 using test::Random;
 using test::str;
 
-struct Case {
-  std::string name;
-  model::Shape shape;
-  Box3 region;
-};
-
-void PrintTo(const Case& c, std::ostream* os) {
-  *os << c.name;
-}
-
-std::vector<Case> cases() {
-  std::vector<Case> out;
-  for (auto& c : test::full_catalogue()) out.push_back({c.name, c.shape, c.region});
-  for (const auto& s : parts::samples()) {
-    const model::Shape shape = s.build();
-    out.push_back({std::string(s.name), shape, field::bounds(shape).expanded(1.0)});
-  }
-  return out;
-}
+using Case = test::CatalogueShape;
 
 class LocalGradientOnCatalogue : public ::testing::TestWithParam<Case> {};
 
@@ -71,7 +52,8 @@ TEST_P(LocalGradientOnCatalogue, GivesTheFullTapesValuesAndGradients) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllKinds, LocalGradientOnCatalogue, ::testing::ValuesIn(cases()),
+INSTANTIATE_TEST_SUITE_P(AllKinds, LocalGradientOnCatalogue,
+                         ::testing::ValuesIn(test::catalogue_and_samples()),
                          [](const auto& info) { return info.param.name; });
 
 // Wraps an external field and counts its point queries (not its interval bounds).

@@ -34,25 +34,7 @@ bool has_op(const field::Tape& t, field::Op op) {
   return false;
 }
 
-struct Case {
-  std::string name;
-  Shape shape;
-  Box3 region;
-};
-
-void PrintTo(const Case& c, std::ostream* os) {
-  *os << c.name;
-}
-
-std::vector<Case> cases() {
-  std::vector<Case> out;
-  for (auto& c : test::full_catalogue()) out.push_back({c.name, c.shape, c.region});
-  for (const auto& s : parts::samples()) {
-    const Shape shape = s.build();
-    out.push_back({std::string(s.name), shape, field::bounds(shape).expanded(1.0)});
-  }
-  return out;
-}
+using Case = test::CatalogueShape;
 
 // Compares full and specialised tapes at the corners, centre and random points of `box`, by the
 // point and the batch evaluator. Returns the number of disagreements (reported, at most a few).
@@ -113,7 +95,8 @@ TEST_P(SpecializeOnCatalogue, AgreesWithFullTapeInRandomBoxes) {
   RecordProperty("shrunk", shrunk);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllKinds, SpecializeOnCatalogue, ::testing::ValuesIn(cases()),
+INSTANTIATE_TEST_SUITE_P(AllKinds, SpecializeOnCatalogue,
+                         ::testing::ValuesIn(test::catalogue_and_samples()),
                          [](const auto& info) { return info.param.name; });
 
 TEST(Specializer, FoldedPolarArrayLosesItsTrigonometryInOneSector) {

@@ -8,8 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "frep/field/bounds.hpp"
 #include "frep/geometry.hpp"
 #include "frep/model.hpp"
+#include "frep/parts/samples.hpp"
 
 namespace frep::test {
 
@@ -181,6 +183,16 @@ inline std::vector<CatalogueShape> composite_catalogue() {
 inline std::vector<CatalogueShape> full_catalogue() {
   auto c = primitive_catalogue();
   for (auto& s : composite_catalogue()) c.push_back(std::move(s));
+  return c;
+}
+
+/// full_catalogue() and every sample, each sample in its bounds widened by 1 mm.
+inline std::vector<CatalogueShape> catalogue_and_samples() {
+  auto c = full_catalogue();
+  for (const auto& s : parts::samples()) {
+    const model::Shape shape = s.build();
+    c.push_back({std::string(s.name), shape, field::bounds(shape).expanded(1.0)});
+  }
   return c;
 }
 
