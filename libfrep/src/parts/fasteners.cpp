@@ -269,9 +269,11 @@ Shape external_ridge(const ThreadSize& t, double delta) {
 // (ISO 3508), the incomplete thread. The ridges are centred on z = k·P at angle 0, so a nut in
 // its own frame screws on at any whole number of pitches. (Fused, not cut: OCCT 7.6 cuts a
 // helical groove from a cylinder only in some phases.) The core reaches down to z_floor at most,
-// inside what the rod is fused to.
-Shape external_thread_rod(const ThreadSize& t, double z0, double z_full, double z1,
-                          double z_floor) {
+// inside what the rod is fused to. Returned as the parts to unite: the core, the ridge's helix
+// and, when there is a run-out, the run-out's solid of revolution (the caller fuses it with the
+// head's solids first, so that the exact lowering's fuse with the threaded core is one).
+std::vector<Shape> external_thread_rod(const ThreadSize& t, double z0, double z_full, double z1,
+                                       double z_floor) {
   const double P = t.P, H = kSqrt3 / 2 * P, R = H / 6, delta = P / 200;
   const double r_crest = t.major / 2, r_root = t.minor / 2;
   const double r_core = r_root + (R - std::sqrt(R * R - delta * delta));
@@ -291,7 +293,7 @@ Shape external_thread_rod(const ThreadSize& t, double z0, double z_full, double 
     parts.push_back(
         model::intersect(cone, model::translate(model::cylinder(r_crest, z_full - z0), 0, 0, z0)));
   }
-  return model::unite(parts);
+  return parts;
 }
 
 // The hole of an internal thread from z0 to z1: a bore of the crest (minor) diameter and the
@@ -349,13 +351,18 @@ Shape hex_head(const MetricSize& ms) {
 // A screw: its head (below z = 0) and its shank from z_head (inside the head) to L: the
 // threaded rod with its complete thread from z_full up (run-out below, a plain shank of the
 // crest diameter under it), the under-head fillet r, and the ISO 4753 chamfered end (45°, to
-// below the root), a cone wide enough to hold the head, intersected last.
+// below the root), a cone wide enough to hold the head, intersected last. The head, the fillet
+// and the run-out are united first, apart from the core and its thread: the exact lowering then
+// fuses the threaded core (one solid of many swept faces) once instead of twice (0.3-0.5 s of
+// an M8 bolt).
 Shape screw(const Shape& head, const ThreadSize& t, double L, double z_full, double r_fillet,
             double z_head, double z_top) {
   const double r_end = t.minor / 2 - t.P / 8, h = L - z_top + 1;
   const Shape tip = model::translate(model::cone(r_end + h, r_end, h), 0, 0, z_top - 1);
-  const Shape rod = external_thread_rod(t, z_head, z_full, L, z_top + 0.1);
-  return model::intersect(model::unite({head, rod, under_head_fillet(t.major / 2, r_fillet)}), tip);
+  std::vector<Shape> rod = external_thread_rod(t, z_head, z_full, L, z_top + 0.1);
+  std::vector<Shape> around = {head, under_head_fillet(t.major / 2, r_fillet)};
+  around.insert(around.end(), rod.begin() + 2, rod.end());
+  return model::intersect(model::unite({rod[0], rod[1], model::unite(around)}), tip);
 }
 
 ThreadSize bolt_thread(const std::string& part, const MetricSize& ms, const Values& v) {

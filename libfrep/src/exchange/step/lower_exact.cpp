@@ -108,6 +108,11 @@ TopoDS_Shape boolean(Bop op, const TopoDS_Shape& object, const std::vector<TopoD
   alg->SetArguments(args);
   alg->SetTools(tls);
   alg->SetRunParallel(false);
+  // The operands are solids this lowering made (primitives, booleans, sewn solids oriented
+  // outward): OCCT's check that none is inside out classifies a point against each, which for
+  // a threaded core of 160 swept faces costs a tenth of a second per boolean. A wrong result
+  // would still be caught: the writer checks every exact body against the model.
+  alg->SetCheckInverted(false);
   alg->Build();
   if (!alg->IsDone() || alg->HasErrors()) occt_failed(std::string("boolean ") + name);
   const TopoDS_Shape plain = alg->Shape();

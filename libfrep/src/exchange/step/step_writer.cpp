@@ -4,6 +4,7 @@
 #include "frep/exchange/step_writer.hpp"
 
 #include <unistd.h>
+#include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepCheck_Analyzer.hxx>
@@ -17,6 +18,7 @@
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
+#include <Poly_Triangulation.hxx>
 #include <Quantity_Color.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <STEPCAFControl_Writer.hxx>
@@ -28,6 +30,7 @@
 #include <TDataStd_Name.hxx>
 #include <TDocStd_Document.hxx>
 #include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
 #include <XCAFApp_Application.hxx>
 #include <XCAFDoc_Area.hxx>
 #include <XCAFDoc_Centroid.hxx>
@@ -219,20 +222,47 @@ std::size_t count(const TopoDS_Shape& s, TopAbs_ShapeEnum type) {
 }
 
 // The optimal box, widened to a triangulation's (within 1e-3 of the size): the optimal box
-// alone misses extremes of rational B-spline faces by up to 1%.
+// alone misses extremes of rational B-spline faces by up to 1%. The optimal box of an analytic
+// face is cheap and exact; that of a free-form face (a thread's swept faces) is costly and is
+// taken only where the face may reach past the box of the others: where its triangulation,
+// widened by the triangulation's deflection, is not inside it.
 Box3 fine_box(const TopoDS_Shape& s, double size) {
-  Bnd_Box opt, tri;
-  BRepBndLib::AddOptimal(s, opt, false, false);
   BRepMesh_IncrementalMesh(s, 1e-3 * size, false, 0.5);
-  BRepBndLib::Add(s, tri, true);
-  const double gap = tri.GetGap();
-  double a[6], b[6];
-  opt.Get(a[0], a[1], a[2], a[3], a[4], a[5]);
-  tri.Get(b[0], b[1], b[2], b[3], b[4], b[5]);
+  Bnd_Box box;                                             // inside the shape's true box
+  std::vector<std::pair<TopoDS_Face, Bnd_Box>> free_form;  // with the box that holds each
+  for (TopExp_Explorer f(s, TopAbs_FACE); f.More(); f.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(f.Current());
+    const GeomAbs_SurfaceType type = BRepAdaptor_Surface(face, false).GetType();
+    TopLoc_Location loc;
+    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
+    if (tri.IsNull() || type == GeomAbs_Plane || type == GeomAbs_Cylinder || type == GeomAbs_Cone ||
+        type == GeomAbs_Sphere || type == GeomAbs_Torus) {
+      BRepBndLib::AddOptimal(face, box, false, false);
+      continue;
+    }
+    Bnd_Box nodes;
+    for (int k = 1; k <= tri->NbNodes(); ++k)
+      nodes.Add(tri->Node(k).Transformed(loc.Transformation()));
+    box.Add(nodes);
+    nodes.Enlarge(tri->Deflection() + BRep_Tool::Tolerance(face));
+    free_form.emplace_back(face, nodes);
+  }
+  const auto inside = [](const Bnd_Box& a, const Bnd_Box& b) {
+    double a0, a1, a2, a3, a4, a5, b0, b1, b2, b3, b4, b5;
+    a.Get(a0, a1, a2, a3, a4, a5);
+    b.Get(b0, b1, b2, b3, b4, b5);
+    return a0 >= b0 && a1 >= b1 && a2 >= b2 && a3 <= b3 && a4 <= b4 && a5 <= b5;
+  };
+  Bnd_Box opt;
+  for (const auto& [face, held] : free_form)
+    if (!inside(held, box)) BRepBndLib::AddOptimal(face, opt, false, false);
+  box.Add(opt);
+  double a[6];
+  box.Get(a[0], a[1], a[2], a[3], a[4], a[5]);
   Box3 out;
   for (int i = 0; i < 3; ++i) {
-    out.lo[i] = std::min(a[i], b[i] + gap);
-    out.hi[i] = std::max(a[i + 3], b[i + 3] - gap);
+    out.lo[i] = a[i];
+    out.hi[i] = a[i + 3];
   }
   return out;
 }
