@@ -44,6 +44,8 @@
 #include <cmath>
 #include <gp_Pln.hxx>
 #include <memory>
+#include <optional>
+#include <set>
 
 #include "frep/error.hpp"
 #include "frep/field/bounds.hpp"
@@ -356,6 +358,14 @@ class Lowerer {
   TopoDS_Shape sharp_boolean(const Shape& s, const Box3& world) {
     std::vector<TopoDS_Shape> parts;
     std::vector<Shape> children(s.children().begin(), s.children().end());
+    // A threaded core's union with solids at its ends and intersection with one more, as the
+    // booleans of its end turns alone.
+    if (const TopoDS_Shape t = threaded_union(s, world, {}); !t.IsNull()) return t;
+    if ((s.kind() == NodeKind::Intersection || s.kind() == NodeKind::RIntersection) &&
+        children.size() == 2) {
+      const TopoDS_Shape tool = lower(children[1], world);
+      if (const TopoDS_Shape t = threaded_union(children[0], world, tool); !t.IsNull()) return t;
+    }
     if (s.kind() == NodeKind::Union || s.kind() == NodeKind::RUnion) {
       // A thread's core and its ridge (a cylinder and a helical sweep about one axis) are built
       // as one solid: the fuse would intersect the cylinder with every turn's faces.
@@ -564,22 +574,30 @@ class Lowerer {
     return boolean(Bop::Fuse, sweeps[0], {sweeps.begin() + 1, sweeps.end()});
   }
 
-  // The union of `core`, a cylinder about the z axis, with `thread`, a helical sweep about it
-  // (under rotations about it, moves along it and the mirror y -> -y) of whole turns whose
-  // profile crosses the cylinder's radius once: thread_on_core() without a boolean. Null where
-  // that does not apply (the caller fuses the two instead).
-  TopoDS_Shape threaded_core(const Shape& core, const Shape& thread) {
-    if (!subs_.empty() || one_pipe_) return {};
+  // A thread on a core matched in the model: what thread_on_core() takes, in the sweep's frame,
+  // and the rigid map `place` from it to the model's frame.
+  struct ThreadMatch {
+    TopoDS_Face cap;
+    double rc, za, zb, pitch, spine_radius;
+    int n;
+    Mat4 place;
+  };
+
+  // `core`, a cylinder about the z axis, and `thread`, a helical sweep about it (under rotations
+  // about it, moves along it and the mirror y -> -y) of whole turns whose profile crosses the
+  // cylinder's radius once; nothing where that does not apply.
+  std::optional<ThreadMatch> match_thread(const Shape& core, const Shape& thread) {
+    if (!subs_.empty() || one_pipe_) return std::nullopt;
     // The core: moves along z of a cylinder.
     Shape c = core;
     double cz = 0;
     while (c.kind() == NodeKind::Translate) {
       const Mat4 m = model::transform_matrix(c);
-      if (std::abs(m(0, 3)) > 1e-12 || std::abs(m(1, 3)) > 1e-12) return {};
+      if (std::abs(m(0, 3)) > 1e-12 || std::abs(m(1, 3)) > 1e-12) return std::nullopt;
       cz += m(2, 3);
       c = c.child(0);
     }
-    if (c.kind() != NodeKind::Cylinder || subs_.count(c.id())) return {};
+    if (c.kind() != NodeKind::Cylinder || subs_.count(c.id())) return std::nullopt;
     // The thread: rigid maps that keep the z axis and its direction, over a helical sweep.
     Shape h = thread;
     Mat4 m = Mat4::Identity();
@@ -588,21 +606,21 @@ class Lowerer {
       m = m * model::transform_matrix(h);
       h = h.child(0);
     }
-    if (h.kind() != NodeKind::HelicalSweep) return {};
+    if (h.kind() != NodeKind::HelicalSweep) return std::nullopt;
     const Mat3 l = m.topLeftCorner<3, 3>();
     if (std::abs(l(2, 2) - 1) > 1e-12 || std::abs(l(0, 2)) > 1e-12 || std::abs(l(1, 2)) > 1e-12 ||
         std::abs(l(2, 0)) > 1e-12 || std::abs(l(2, 1)) > 1e-12 || std::abs(m(0, 3)) > 1e-12 ||
         std::abs(m(1, 3)) > 1e-12 || (l.transpose() * l - Mat3::Identity()).norm() > 1e-9)
-      return {};
+      return std::nullopt;
     const double pitch = h.param("pitch"), turns = h.param("turns");
     const int n = int(std::lround(turns));
-    if (n < 1 || std::abs(turns - n) > 1e-9) return {};
+    if (n < 1 || std::abs(turns - n) > 1e-9) return std::nullopt;
     // The core in the sweep's frame.
     const double rc = c.param("r"), za = cz - m(2, 3), zb = za + c.param("h");
 
     const Shape& profile = h.child(0);
     const Box3 pb = field::bounds(profile);
-    if (!(pb.lo.x() < rc && rc < pb.hi.x())) return {};
+    if (!(pb.lo.x() < rc && rc < pb.hi.x())) return std::nullopt;
     const TopoDS_Shape section =
         meridian_section(lower(profile, child_world(h, 0, Box3::infinite())), pb);
     const TopoDS_Shape outside =
@@ -610,19 +628,63 @@ class Lowerer {
             .Shape();
     const TopoDS_Shape cut = boolean(Bop::Common, section, {outside});
     TopExp_Explorer fe(cut, TopAbs_FACE);
-    if (!fe.More()) return {};
+    if (!fe.More()) return std::nullopt;
     const TopoDS_Face cap = TopoDS::Face(fe.Current());
     fe.Next();
-    if (fe.More()) return {};
+    if (fe.More()) return std::nullopt;
+    return ThreadMatch{cap, rc, za, zb, pitch, 0.5 * (pb.lo.x() + pb.hi.x()), n, m};
+  }
+
+  // The union of `core` and `thread` of match_thread(): thread_on_core() without a boolean.
+  // Null where that does not apply (the caller fuses the two instead).
+  TopoDS_Shape threaded_core(const Shape& core, const Shape& thread) {
+    const std::optional<ThreadMatch> t = match_thread(core, thread);
+    if (!t) return {};
     const TopoDS_Shape joined =
-        thread_on_core(cap, rc, za, zb, pitch, n, 0.5 * (pb.lo.x() + pb.hi.x()));
+        thread_on_core(t->cap, t->rc, t->za, t->zb, t->pitch, t->n, t->spine_radius);
     if (joined.IsNull()) return {};
-    return apply_affine(joined, m);
+    return apply_affine(joined, t->place);
+  }
+
+  // A union `u` of a thread on a core (match_thread()) and other solids that meet only its first
+  // turns, intersected with `common` (when not null) whose boundary meets only its last turns
+  // (a screw's head and run-out, its end chamfer): thread_on_core_with_ends(), whose booleans
+  // take those turns alone. Null where that does not apply.
+  TopoDS_Shape threaded_union(const Shape& u, const Box3& world, const TopoDS_Shape& common) {
+    if ((u.kind() != NodeKind::Union && u.kind() != NodeKind::RUnion) || no_ends_.count(u.id()))
+      return {};
+    const std::vector<Shape> children(u.children().begin(), u.children().end());
+    for (std::size_t i = 0; i < children.size(); ++i) {
+      for (std::size_t j = 0; j < children.size(); ++j) {
+        if (i == j) continue;
+        std::optional<ThreadMatch> t;
+        try {
+          t = match_thread(children[i], children[j]);
+        } catch (const Standard_Failure&) {
+        }
+        if (!t) continue;
+        std::vector<TopoDS_Shape> rest;
+        for (std::size_t k = 0; k < children.size(); ++k)
+          if (k != i && k != j) rest.push_back(lower(children[k], world));
+        if (rest.empty() && common.IsNull()) return {};
+        TopoDS_Shape r;
+        try {
+          r = thread_on_core_with_ends(t->cap, t->rc, t->za, t->zb, t->pitch, t->n, t->spine_radius,
+                                       t->place, rest, common);
+        } catch (const Standard_Failure&) {  // not built: lowered as before
+        }
+        // Not tried again for the union alone (what fails is mostly its first turns' fuse).
+        if (r.IsNull()) no_ends_.insert(u.id());
+        return r;
+      }
+    }
+    return {};
   }
 
   const Substitutes& subs_;
   int sphere_axis_;
-  bool one_pipe_;  // each helical sweep one pipe of all its turns
+  bool one_pipe_;                         // each helical sweep one pipe of all its turns
+  std::set<const model::Node*> no_ends_;  // unions threaded_union() did not build
 };
 
 }  // namespace
