@@ -187,6 +187,30 @@ TEST(ToBrep, ThreadOnACoreIsOneSolidOfTheSweptVolume) {
   }
 }
 
+TEST(ToBrep, ThreadEndsAreBooleansOfTheirEndTurns) {
+  // The thread on a core of ThreadOnACoreIsOneSolidOfTheSweptVolume with a collar over its first
+  // turn (a screw's head) and a 45° cone over its last (the end chamfer): built with booleans of
+  // the end turns alone, it is the solid the booleans of the whole threaded core make (the same
+  // set written so that the shortcut does not apply: the cone first, the union nested).
+  const double pitch = 2, turns = 4;
+  const Shape ridge = translate(box(2, 1, 1.2), 4, 0, 0);
+  const Shape core = translate(cylinder(4, 14), 0, 0, -3);
+  const Shape head = translate(cylinder(7, 3.5), 0, 0, -3);
+  const Shape tip = translate(cone(16, 2, 14), 0, 0, -4);
+  const Shape right = helical_sweep(ridge, pitch, turns);
+  for (const Shape& helix : {right, scale(right, Vec3(1, -1, 1))}) {
+    const auto fast = exact_brep(intersect(unite({core, helix, head}), tip));
+    const auto whole = exact_brep(intersect(tip, unite(unite(core, helix), head)));
+    for (const auto* r : {&fast, &whole}) {
+      EXPECT_TRUE(r->valid);
+      EXPECT_EQ(r->solids, 1u);
+    }
+    EXPECT_NEAR(fast.volume, whole.volume, 1e-6 * whole.volume);
+    EXPECT_EQ(fast.face_types, whole.face_types);
+    expect_box(fast.bbox, whole.bbox.lo, whole.bbox.hi, 1e-6);
+  }
+}
+
 TEST(ToBrep, BallBearingHasToroidalAndSphericalFacesAndNoTriangles) {
   const Shape b = parts::find_sample("ball_bearing")->build();
   BrepOptions o;
