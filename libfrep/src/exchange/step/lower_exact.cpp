@@ -358,13 +358,28 @@ class Lowerer {
   TopoDS_Shape sharp_boolean(const Shape& s, const Box3& world) {
     std::vector<TopoDS_Shape> parts;
     std::vector<Shape> children(s.children().begin(), s.children().end());
-    // A threaded core's union with solids at its ends and intersection with one more, as the
-    // booleans of its end turns alone.
-    if (const TopoDS_Shape t = threaded_union(s, world, {}); !t.IsNull()) return t;
-    if ((s.kind() == NodeKind::Intersection || s.kind() == NodeKind::RIntersection) &&
-        children.size() == 2) {
+    // A threaded core's union with solids at its ends, its intersection with one more and a
+    // difference of that, as the booleans of its end turns alone.
+    if (has_thread(s))
+      if (const TopoDS_Shape t = threaded_union(s, world, {}, {}); !t.IsNull()) return t;
+    const auto is_intersection = [](const Shape& x) {
+      return (x.kind() == NodeKind::Intersection || x.kind() == NodeKind::RIntersection) &&
+             x.children().size() == 2 && has_thread(x.child(0));
+    };
+    if (is_intersection(s)) {
       const TopoDS_Shape tool = lower(children[1], world);
-      if (const TopoDS_Shape t = threaded_union(children[0], world, tool); !t.IsNull()) return t;
+      if (const TopoDS_Shape t = threaded_union(children[0], world, tool, {}); !t.IsNull())
+        return t;
+    }
+    if ((s.kind() == NodeKind::Difference || s.kind() == NodeKind::RDifference) &&
+        children.size() >= 2 && (is_intersection(children[0]) || has_thread(children[0]))) {
+      std::vector<TopoDS_Shape> cut;
+      for (std::size_t k = 1; k < children.size(); ++k) cut.push_back(lower(children[k], world));
+      const Shape& x = children[0];
+      const TopoDS_Shape t = is_intersection(x)
+                                 ? threaded_union(x.child(0), world, lower(x.child(1), world), cut)
+                                 : threaded_union(x, world, {}, cut);
+      if (!t.IsNull()) return t;
     }
     if (s.kind() == NodeKind::Union || s.kind() == NodeKind::RUnion) {
       // A thread's core and its ridge (a cylinder and a helical sweep about one axis) are built
@@ -646,11 +661,28 @@ class Lowerer {
     return apply_affine(joined, t->place);
   }
 
+  // Whether `u` is a union with a cylinder and a helical sweep among its children (under moves),
+  // which threaded_union() may build: a cheap test before its operands are lowered.
+  static bool has_thread(const Shape& u) {
+    if (u.kind() != NodeKind::Union && u.kind() != NodeKind::RUnion) return false;
+    bool cylinder = false, sweep = false;
+    for (Shape c : u.children()) {
+      while (c.kind() == NodeKind::Translate || c.kind() == NodeKind::Rotate ||
+             c.kind() == NodeKind::Scale)
+        c = c.child(0);
+      cylinder = cylinder || c.kind() == NodeKind::Cylinder;
+      sweep = sweep || c.kind() == NodeKind::HelicalSweep;
+    }
+    return cylinder && sweep;
+  }
+
   // A union `u` of a thread on a core (match_thread()) and other solids that meet only its first
-  // turns, intersected with `common` (when not null) whose boundary meets only its last turns
-  // (a screw's head and run-out, its end chamfer): thread_on_core_with_ends(), whose booleans
-  // take those turns alone. Null where that does not apply.
-  TopoDS_Shape threaded_union(const Shape& u, const Box3& world, const TopoDS_Shape& common) {
+  // turns, intersected with `common` (when not null) whose boundary meets only its last turns,
+  // less the solids `cut` that meet only its first turns (a screw's head and run-out, its end
+  // chamfer, a socket in its head): thread_on_core_with_ends(), whose booleans take those turns
+  // alone. Null where that does not apply.
+  TopoDS_Shape threaded_union(const Shape& u, const Box3& world, const TopoDS_Shape& common,
+                              const std::vector<TopoDS_Shape>& cut) {
     if ((u.kind() != NodeKind::Union && u.kind() != NodeKind::RUnion) || no_ends_.count(u.id()))
       return {};
     const std::vector<Shape> children(u.children().begin(), u.children().end());
@@ -666,11 +698,11 @@ class Lowerer {
         std::vector<TopoDS_Shape> rest;
         for (std::size_t k = 0; k < children.size(); ++k)
           if (k != i && k != j) rest.push_back(lower(children[k], world));
-        if (rest.empty() && common.IsNull()) return {};
+        if (rest.empty() && common.IsNull() && cut.empty()) return {};
         TopoDS_Shape r;
         try {
           r = thread_on_core_with_ends(t->cap, t->rc, t->za, t->zb, t->pitch, t->n, t->spine_radius,
-                                       t->place, rest, common);
+                                       t->place, rest, common, cut);
         } catch (const Standard_Failure&) {  // not built: lowered as before
         }
         // Not tried again for the union alone (what fails is mostly its first turns' fuse).

@@ -6,6 +6,7 @@
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Common.hxx>
+#include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
@@ -184,17 +185,22 @@ TopoDS_Shape turns_solid(const Turn& t, int k0, int k1, double za, double zb) {
   return sewn_solid(faces, 1e-5);
 }
 
-// OCCT's boolean of `object` with `tools` (their union for a fuse), or null when it fails.
-TopoDS_Shape plain_boolean(bool fuse, const TopoDS_Shape& object,
+enum class Op { Fuse, Common, Cut };
+
+// OCCT's boolean of `object` with `tools` (their union for a fuse and a cut), or null when it
+// fails.
+TopoDS_Shape plain_boolean(Op kind, const TopoDS_Shape& object,
                            const std::vector<TopoDS_Shape>& tools) {
   TopTools_ListOfShape args, tls;
   args.Append(object);
   for (const TopoDS_Shape& s : tools) tls.Append(s);
   std::unique_ptr<BRepAlgoAPI_BooleanOperation> op;
-  if (fuse)
+  if (kind == Op::Fuse)
     op = std::make_unique<BRepAlgoAPI_Fuse>();
-  else
+  else if (kind == Op::Common)
     op = std::make_unique<BRepAlgoAPI_Common>();
+  else
+    op = std::make_unique<BRepAlgoAPI_Cut>();
   op->SetArguments(args);
   op->SetTools(tls);
   op->SetRunParallel(false);
@@ -204,16 +210,16 @@ TopoDS_Shape plain_boolean(bool fuse, const TopoDS_Shape& object,
   return op->Shape();
 }
 
-// The boolean of a piece of the thread with `tools`, valid, or null: OCCT's result depends on
-// which operand is the object (an M24 bolt's bottom turns fused to its head are invalid one way
-// and right the other), so both are tried, the tools' first.
-TopoDS_Shape valid_boolean(bool fuse, const TopoDS_Shape& piece,
+// The boolean of a piece of the thread with `tools`, valid, or null: OCCT's result of a fuse or
+// a common depends on which operand is the object (an M24 bolt's bottom turns fused to its head
+// are invalid one way and right the other), so both are tried, the tools' first.
+TopoDS_Shape valid_boolean(Op kind, const TopoDS_Shape& piece,
                            const std::vector<TopoDS_Shape>& tools) {
   std::vector<TopoDS_Shape> others(tools.begin() + 1, tools.end());
   others.push_back(piece);
-  for (int order = 0; order < 2; ++order) {
+  for (int order = kind == Op::Cut ? 1 : 0; order < 2; ++order) {
     const TopoDS_Shape r =
-        order == 0 ? plain_boolean(fuse, tools[0], others) : plain_boolean(fuse, piece, tools);
+        order == 0 ? plain_boolean(kind, tools[0], others) : plain_boolean(kind, piece, tools);
     if (!r.IsNull() && BRepCheck_Analyzer(r).IsValid()) return r;
   }
   return {};
@@ -280,16 +286,18 @@ TopoDS_Shape thread_on_core(const TopoDS_Face& cap, double rc, double za, double
 TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double za, double zb,
                                       double pitch, int n, double spine_radius, const Mat4& place,
                                       const std::vector<TopoDS_Shape>& fuse,
-                                      const TopoDS_Shape& common) {
+                                      const TopoDS_Shape& common,
+                                      const std::vector<TopoDS_Shape>& cut) {
   const std::optional<Turn> t = sweep_turn(cap, rc, pitch, spine_radius);
   if (!t || za > t->zs - 1e-3 || zb < t->zs + (n + 1) * pitch + 1e-3) return {};
   const double dz = place(2, 3);  // world z = the sweep frame's z + dz (place keeps the z axis)
   const double margin = 0.05 * pitch, zs = t->zs;
-  // The bottom piece: the turns that the fused solids reach (their boxes), with a pitch more.
+  // The bottom piece: the turns that the fused and cut solids reach (their boxes).
   int m = 0;
-  if (!fuse.empty()) {
+  if (!fuse.empty() || !cut.empty()) {
     double top = -HUGE_VAL;
-    for (const TopoDS_Shape& f : fuse) top = std::max(top, z_max(box_of(f)) - dz);
+    for (const auto* tools : {&fuse, &cut})
+      for (const TopoDS_Shape& f : *tools) top = std::max(top, z_max(box_of(f)) - dz);
     m = std::max(1, int(std::ceil((top + margin - zs) / pitch)));
   }
   // The top piece: the turns from a pitch below where the common's boundary comes within the
@@ -303,7 +311,7 @@ TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double 
     const double r_out = x1 + 0.1 * pitch, wa = za + dz - 1, wb = zb + dz + 1;
     const TopoDS_Shape cyl =
         BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, wa), gp_Dir(0, 0, 1)), r_out, wb - wa).Shape();
-    const TopoDS_Shape within = plain_boolean(false, common, {cyl});
+    const TopoDS_Shape within = plain_boolean(Op::Common, common, {cyl});
     if (within.IsNull()) return {};
     double low = HUGE_VAL;  // the lowest of the common's boundary inside the cylinder
     for (TopExp_Explorer f(within, TopAbs_FACE); f.More(); f.Next()) {
@@ -325,7 +333,7 @@ TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double 
     k1 = std::min(n, int(std::floor((low - dz - margin - zs) / pitch)) - 1);
     // The fused solids are not intersected: the common must hold them (a screw's head).
     for (const TopoDS_Shape& f : fuse) {
-      const TopoDS_Shape in = plain_boolean(false, f, {common});
+      const TopoDS_Shape in = plain_boolean(Op::Common, f, {common});
       if (in.IsNull() || std::abs(volume(in) - volume(f)) > 1e-9 * std::abs(volume(f))) return {};
     }
   }
@@ -339,7 +347,9 @@ TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double 
     const double z_end = zs + (m + 1) * pitch + 0.01 * pitch;
     const TopoDS_Shape piece = turns_solid(*t, 0, m, za, z_end);
     if (piece.IsNull()) return {};
-    const TopoDS_Shape fused = valid_boolean(true, to_world(piece), fuse);
+    TopoDS_Shape fused = to_world(piece);
+    if (!fuse.empty()) fused = valid_boolean(Op::Fuse, fused, fuse);
+    if (!fused.IsNull() && !cut.empty()) fused = valid_boolean(Op::Cut, fused, cut);
     if (fused.IsNull()) return {};
     const auto kept = without_end(fused, true, zs + m * pitch + dz);
     if (!kept) return {};
@@ -351,9 +361,9 @@ TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double 
     const double z_start = zs + k1 * pitch - 0.01 * pitch;
     const TopoDS_Shape piece = turns_solid(*t, k1, n, z_start, zb);
     if (piece.IsNull()) return {};
-    const TopoDS_Shape cut = valid_boolean(false, to_world(piece), {common});
-    if (cut.IsNull()) return {};
-    const auto kept = without_end(cut, false, zs + (k1 + 1) * pitch + dz);
+    const TopoDS_Shape trimmed = valid_boolean(Op::Common, to_world(piece), {common});
+    if (trimmed.IsNull()) return {};
+    const auto kept = without_end(trimmed, false, zs + (k1 + 1) * pitch + dz);
     if (!kept) return {};
     faces.insert(faces.end(), kept->begin(), kept->end());
   } else if (!add_high_end(*t, n, zb, local)) {

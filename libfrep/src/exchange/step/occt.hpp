@@ -52,8 +52,9 @@ TopoDS_Shape lower_bevel_gear(const model::Shape& gear);
 TopoDS_Shape thread_on_core(const TopoDS_Face& cap, double rc, double za, double zb, double pitch,
                             int n, double spine_radius);
 /// The thread on a core of thread_on_core(), moved by `place` (a rigid map that keeps the z
-/// axis and its direction), fused with the solids `fuse` and then intersected with `common`
-/// (when not null), where those meet only the thread's first and last turns: the booleans are
+/// axis and its direction), fused with the solids `fuse`, intersected with `common` (when not
+/// null) and the solids `cut` cut from it, where the fused and cut solids meet only the thread's
+/// first turns and the common's boundary only its last turns: the booleans are
 /// made with those turns alone (a few faces each instead of all the turns', which OCCT's
 /// booleans classify one by one), and the middle turns are sewn in between. A null shape where
 /// that does not apply (the solids reach the middle turns, the common does not hold the
@@ -61,7 +62,8 @@ TopoDS_Shape thread_on_core(const TopoDS_Face& cap, double rc, double za, double
 TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double za, double zb,
                                       double pitch, int n, double spine_radius, const Mat4& place,
                                       const std::vector<TopoDS_Shape>& fuse,
-                                      const TopoDS_Shape& common);
+                                      const TopoDS_Shape& common,
+                                      const std::vector<TopoDS_Shape>& cut);
 
 /// A closed solid of one planar face per triangle of `mesh` (closed, outward oriented, shared
 /// vertices), with coplanar neighbours merged when `merge_coplanar`. Throws Error(Evaluation)
