@@ -44,6 +44,8 @@
 #include <cmath>
 #include <gp_Pln.hxx>
 #include <memory>
+#include <optional>
+#include <set>
 
 #include "frep/error.hpp"
 #include "frep/field/bounds.hpp"
@@ -108,6 +110,11 @@ TopoDS_Shape boolean(Bop op, const TopoDS_Shape& object, const std::vector<TopoD
   alg->SetArguments(args);
   alg->SetTools(tls);
   alg->SetRunParallel(false);
+  // The operands are solids this lowering made (primitives, booleans, sewn solids oriented
+  // outward): OCCT's check that none is inside out classifies a point against each, which for
+  // a threaded core of 160 swept faces costs a tenth of a second per boolean. A wrong result
+  // would still be caught: the writer checks every exact body against the model.
+  alg->SetCheckInverted(false);
   alg->Build();
   if (!alg->IsDone() || alg->HasErrors()) occt_failed(std::string("boolean ") + name);
   const TopoDS_Shape plain = alg->Shape();
@@ -351,6 +358,29 @@ class Lowerer {
   TopoDS_Shape sharp_boolean(const Shape& s, const Box3& world) {
     std::vector<TopoDS_Shape> parts;
     std::vector<Shape> children(s.children().begin(), s.children().end());
+    // A threaded core's union with solids at its ends, its intersection with one more and a
+    // difference of that, as the booleans of its end turns alone.
+    if (has_thread(s))
+      if (const TopoDS_Shape t = threaded_union(s, world, {}, {}); !t.IsNull()) return t;
+    const auto is_intersection = [](const Shape& x) {
+      return (x.kind() == NodeKind::Intersection || x.kind() == NodeKind::RIntersection) &&
+             x.children().size() == 2 && has_thread(x.child(0));
+    };
+    if (is_intersection(s)) {
+      const TopoDS_Shape tool = lower(children[1], world);
+      if (const TopoDS_Shape t = threaded_union(children[0], world, tool, {}); !t.IsNull())
+        return t;
+    }
+    if ((s.kind() == NodeKind::Difference || s.kind() == NodeKind::RDifference) &&
+        children.size() >= 2 && (is_intersection(children[0]) || has_thread(children[0]))) {
+      std::vector<TopoDS_Shape> cut;
+      for (std::size_t k = 1; k < children.size(); ++k) cut.push_back(lower(children[k], world));
+      const Shape& x = children[0];
+      const TopoDS_Shape t = is_intersection(x)
+                                 ? threaded_union(x.child(0), world, lower(x.child(1), world), cut)
+                                 : threaded_union(x, world, {}, cut);
+      if (!t.IsNull()) return t;
+    }
     if (s.kind() == NodeKind::Union || s.kind() == NodeKind::RUnion) {
       // A thread's core and its ridge (a cylinder and a helical sweep about one axis) are built
       // as one solid: the fuse would intersect the cylinder with every turn's faces.
@@ -559,22 +589,30 @@ class Lowerer {
     return boolean(Bop::Fuse, sweeps[0], {sweeps.begin() + 1, sweeps.end()});
   }
 
-  // The union of `core`, a cylinder about the z axis, with `thread`, a helical sweep about it
-  // (under rotations about it, moves along it and the mirror y -> -y) of whole turns whose
-  // profile crosses the cylinder's radius once: thread_on_core() without a boolean. Null where
-  // that does not apply (the caller fuses the two instead).
-  TopoDS_Shape threaded_core(const Shape& core, const Shape& thread) {
-    if (!subs_.empty() || one_pipe_) return {};
+  // A thread on a core matched in the model: what thread_on_core() takes, in the sweep's frame,
+  // and the rigid map `place` from it to the model's frame.
+  struct ThreadMatch {
+    TopoDS_Face cap;
+    double rc, za, zb, pitch, spine_radius;
+    int n;
+    Mat4 place;
+  };
+
+  // `core`, a cylinder about the z axis, and `thread`, a helical sweep about it (under rotations
+  // about it, moves along it and the mirror y -> -y) of whole turns whose profile crosses the
+  // cylinder's radius once; nothing where that does not apply.
+  std::optional<ThreadMatch> match_thread(const Shape& core, const Shape& thread) {
+    if (!subs_.empty() || one_pipe_) return std::nullopt;
     // The core: moves along z of a cylinder.
     Shape c = core;
     double cz = 0;
     while (c.kind() == NodeKind::Translate) {
       const Mat4 m = model::transform_matrix(c);
-      if (std::abs(m(0, 3)) > 1e-12 || std::abs(m(1, 3)) > 1e-12) return {};
+      if (std::abs(m(0, 3)) > 1e-12 || std::abs(m(1, 3)) > 1e-12) return std::nullopt;
       cz += m(2, 3);
       c = c.child(0);
     }
-    if (c.kind() != NodeKind::Cylinder || subs_.count(c.id())) return {};
+    if (c.kind() != NodeKind::Cylinder || subs_.count(c.id())) return std::nullopt;
     // The thread: rigid maps that keep the z axis and its direction, over a helical sweep.
     Shape h = thread;
     Mat4 m = Mat4::Identity();
@@ -583,21 +621,21 @@ class Lowerer {
       m = m * model::transform_matrix(h);
       h = h.child(0);
     }
-    if (h.kind() != NodeKind::HelicalSweep) return {};
+    if (h.kind() != NodeKind::HelicalSweep) return std::nullopt;
     const Mat3 l = m.topLeftCorner<3, 3>();
     if (std::abs(l(2, 2) - 1) > 1e-12 || std::abs(l(0, 2)) > 1e-12 || std::abs(l(1, 2)) > 1e-12 ||
         std::abs(l(2, 0)) > 1e-12 || std::abs(l(2, 1)) > 1e-12 || std::abs(m(0, 3)) > 1e-12 ||
         std::abs(m(1, 3)) > 1e-12 || (l.transpose() * l - Mat3::Identity()).norm() > 1e-9)
-      return {};
+      return std::nullopt;
     const double pitch = h.param("pitch"), turns = h.param("turns");
     const int n = int(std::lround(turns));
-    if (n < 1 || std::abs(turns - n) > 1e-9) return {};
+    if (n < 1 || std::abs(turns - n) > 1e-9) return std::nullopt;
     // The core in the sweep's frame.
     const double rc = c.param("r"), za = cz - m(2, 3), zb = za + c.param("h");
 
     const Shape& profile = h.child(0);
     const Box3 pb = field::bounds(profile);
-    if (!(pb.lo.x() < rc && rc < pb.hi.x())) return {};
+    if (!(pb.lo.x() < rc && rc < pb.hi.x())) return std::nullopt;
     const TopoDS_Shape section =
         meridian_section(lower(profile, child_world(h, 0, Box3::infinite())), pb);
     const TopoDS_Shape outside =
@@ -605,19 +643,80 @@ class Lowerer {
             .Shape();
     const TopoDS_Shape cut = boolean(Bop::Common, section, {outside});
     TopExp_Explorer fe(cut, TopAbs_FACE);
-    if (!fe.More()) return {};
+    if (!fe.More()) return std::nullopt;
     const TopoDS_Face cap = TopoDS::Face(fe.Current());
     fe.Next();
-    if (fe.More()) return {};
+    if (fe.More()) return std::nullopt;
+    return ThreadMatch{cap, rc, za, zb, pitch, 0.5 * (pb.lo.x() + pb.hi.x()), n, m};
+  }
+
+  // The union of `core` and `thread` of match_thread(): thread_on_core() without a boolean.
+  // Null where that does not apply (the caller fuses the two instead).
+  TopoDS_Shape threaded_core(const Shape& core, const Shape& thread) {
+    const std::optional<ThreadMatch> t = match_thread(core, thread);
+    if (!t) return {};
     const TopoDS_Shape joined =
-        thread_on_core(cap, rc, za, zb, pitch, n, 0.5 * (pb.lo.x() + pb.hi.x()));
+        thread_on_core(t->cap, t->rc, t->za, t->zb, t->pitch, t->n, t->spine_radius);
     if (joined.IsNull()) return {};
-    return apply_affine(joined, m);
+    return apply_affine(joined, t->place);
+  }
+
+  // Whether `u` is a union with a cylinder and a helical sweep among its children (under moves),
+  // which threaded_union() may build: a cheap test before its operands are lowered.
+  static bool has_thread(const Shape& u) {
+    if (u.kind() != NodeKind::Union && u.kind() != NodeKind::RUnion) return false;
+    bool cylinder = false, sweep = false;
+    for (Shape c : u.children()) {
+      while (c.kind() == NodeKind::Translate || c.kind() == NodeKind::Rotate ||
+             c.kind() == NodeKind::Scale)
+        c = c.child(0);
+      cylinder = cylinder || c.kind() == NodeKind::Cylinder;
+      sweep = sweep || c.kind() == NodeKind::HelicalSweep;
+    }
+    return cylinder && sweep;
+  }
+
+  // A union `u` of a thread on a core (match_thread()) and other solids that meet only its first
+  // turns, intersected with `common` (when not null) whose boundary meets only its last turns,
+  // less the solids `cut` that meet only its first turns (a screw's head and run-out, its end
+  // chamfer, a socket in its head): thread_on_core_with_ends(), whose booleans take those turns
+  // alone. Null where that does not apply.
+  TopoDS_Shape threaded_union(const Shape& u, const Box3& world, const TopoDS_Shape& common,
+                              const std::vector<TopoDS_Shape>& cut) {
+    if ((u.kind() != NodeKind::Union && u.kind() != NodeKind::RUnion) || no_ends_.count(u.id()))
+      return {};
+    const std::vector<Shape> children(u.children().begin(), u.children().end());
+    for (std::size_t i = 0; i < children.size(); ++i) {
+      for (std::size_t j = 0; j < children.size(); ++j) {
+        if (i == j) continue;
+        std::optional<ThreadMatch> t;
+        try {
+          t = match_thread(children[i], children[j]);
+        } catch (const Standard_Failure&) {
+        }
+        if (!t) continue;
+        std::vector<TopoDS_Shape> rest;
+        for (std::size_t k = 0; k < children.size(); ++k)
+          if (k != i && k != j) rest.push_back(lower(children[k], world));
+        if (rest.empty() && common.IsNull() && cut.empty()) return {};
+        TopoDS_Shape r;
+        try {
+          r = thread_on_core_with_ends(t->cap, t->rc, t->za, t->zb, t->pitch, t->n, t->spine_radius,
+                                       t->place, rest, common, cut);
+        } catch (const Standard_Failure&) {  // not built: lowered as before
+        }
+        // Not tried again for the union alone (what fails is mostly its first turns' fuse).
+        if (r.IsNull()) no_ends_.insert(u.id());
+        return r;
+      }
+    }
+    return {};
   }
 
   const Substitutes& subs_;
   int sphere_axis_;
-  bool one_pipe_;  // each helical sweep one pipe of all its turns
+  bool one_pipe_;                         // each helical sweep one pipe of all its turns
+  std::set<const model::Node*> no_ends_;  // unions threaded_union() did not build
 };
 
 }  // namespace
