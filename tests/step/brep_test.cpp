@@ -335,6 +335,9 @@ TEST(ToBrep, MeshModeIsWithinTheMeshError) {
   EXPECT_EQ(r.face_types.size(), 1u);  // planes only
   const double area = 4 * kPi * 25;
   EXPECT_NEAR(r.volume, 4.0 / 3 * kPi * 125, area * b.mesh_error);
+  // The writer measures a solid of planes by the fixed Gauss rule, exact on polygons: it agrees
+  // with the reader's adaptive integration to its 1e-6.
+  EXPECT_NEAR(b.volume, r.volume, 1e-6 * r.volume);
 }
 
 TEST(ToBrep, MeshedBoxMergesCoplanarTriangles) {

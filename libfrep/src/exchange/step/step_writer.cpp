@@ -221,6 +221,38 @@ std::size_t count(const TopoDS_Shape& s, TopAbs_ShapeEnum type) {
   return n;
 }
 
+// Every face a plane: the fixed Gauss rule then integrates exactly (polygons bounded by lines),
+// at a fraction of the adaptive rule's cost on a mesh-based body's thousands of faces.
+bool all_planar(const TopoDS_Shape& s) {
+  for (TopExp_Explorer f(s, TopAbs_FACE); f.More(); f.Next())
+    if (BRepAdaptor_Surface(TopoDS::Face(f.Current()), false).GetType() != GeomAbs_Plane)
+      return false;
+  return true;
+}
+
+// Volume properties: adaptive within `eps` (the fixed rule is off by 1e-3 on B-spline faces),
+// or the fixed rule where it is exact.
+GProp_GProps volume_properties(const TopoDS_Shape& s, double eps) {
+  GProp_GProps props;
+  if (all_planar(s)) {
+    BRepGProp::VolumeProperties(s, props);
+  } else {
+    BRepGProp::VolumeProperties(s, props, eps);
+  }
+  return props;
+}
+
+// Surface area: adaptive within `eps`, or the fixed rule where it is exact.
+double surface_area(const TopoDS_Shape& s, double eps) {
+  GProp_GProps props;
+  if (all_planar(s)) {
+    BRepGProp::SurfaceProperties(s, props);
+  } else {
+    BRepGProp::SurfaceProperties(s, props, eps);
+  }
+  return props.Mass();
+}
+
 // The optimal box, widened to a triangulation's (within 1e-3 of the size): the optimal box
 // alone misses extremes of rational B-spline faces by up to 1%. The optimal box of an analytic
 // face is cheap and exact; that of a free-form face (a thread's swept faces) is costly and is
@@ -272,8 +304,7 @@ Box3 fine_box(const TopoDS_Shape& s, double size) {
 void measure(Lowered& l) {
   const TopoDS_Shape& s = l.shape;
   BrepBody& info = l.info;
-  GProp_GProps props;
-  BRepGProp::VolumeProperties(s, props, 1e-6);
+  const GProp_GProps props = volume_properties(s, 1e-6);
   info.volume = props.Mass();
   const gp_Pnt c = props.CentreOfMass();
   l.centroid = Vec3(c.X(), c.Y(), c.Z());
@@ -499,8 +530,7 @@ std::vector<std::pair<std::size_t, std::string>> verify_step(const std::filesyst
       what = "not found by its name";
     } else {
       const TopoDS_Shape& s = it->second;
-      GProp_GProps props;
-      BRepGProp::VolumeProperties(s, props, 1e-5);  // ample for a check to 5e-3
+      const GProp_GProps props = volume_properties(s, 1e-5);  // ample for a check to 5e-3
       std::size_t closed = 0;
       for (TopExp_Explorer e(s, TopAbs_SOLID); e.More(); e.Next()) {
         TopExp_Explorer shell(e.Current(), TopAbs_SHELL);
@@ -571,10 +601,8 @@ void write_file(const std::filesystem::path& file, const std::vector<Lowered>& l
     // CAx-IF geometric validation properties, so that a receiving system can check what it
     // read: volume, surface area and centroid of each part.
     // (The volume and centroid are measure()'s, moved into the part's frame.)
-    GProp_GProps ap;
-    BRepGProp::SurfaceProperties(local, ap, 1e-6);
     XCAFDoc_Volume::Set(part, l.info.volume);
-    XCAFDoc_Area::Set(part, ap.Mass());
+    XCAFDoc_Area::Set(part, surface_area(local, 1e-6));
     XCAFDoc_Centroid::Set(
         part, gp_Pnt(l.centroid.x(), l.centroid.y(), l.centroid.z()).Transformed(place.Inverted()));
     if (ap242 && bodies[i].material) {
