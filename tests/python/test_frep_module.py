@@ -216,6 +216,23 @@ class BrepTest(unittest.TestCase):
         self.assertAlmostEqual(b["volume"], math.pi * 9 * 10 - 4 * 10, delta=1e-6 * b["volume"])
         self.assertIn("CASCADE Topology", b["brep"])  # OCCT BREP text
 
+    def test_mesh_based_body_within_a_tolerance(self):
+        # A sphere r = 5 meshed within 0.05 mm: the measured deviation is within the tolerance,
+        # the volume within area x tolerance of 4/3 pi r^3, and a finer tolerance takes more
+        # faces. A tolerance above the model's size is refused, naming the parameter.
+        exact = 4 / 3 * math.pi * 125
+        (coarse,) = frep.to_brep(frep.sphere(5), mode="mesh", tolerance=0.05)
+        self.assertFalse(coarse["exact"])
+        self.assertEqual(coarse["solids"], 1)
+        self.assertLessEqual(coarse["mesh_error"], 0.05)
+        self.assertAlmostEqual(coarse["volume"], exact, delta=4 * math.pi * 25 * 0.05)
+        (fine,) = frep.to_brep(frep.sphere(5), mode="mesh", tolerance=0.01)
+        self.assertLessEqual(fine["mesh_error"], 0.01)
+        self.assertGreater(fine["faces"], coarse["faces"])
+        with self.assertRaises(ValueError) as e:
+            frep.to_brep(frep.sphere(5), mode="mesh", tolerance=1000)
+        self.assertIn("tolerance", str(e.exception))
+
     def test_step_file_has_one_product_per_body(self):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "two.step")
