@@ -4,7 +4,7 @@ output holds a Python traceback) of how features report: Mass, Volume, Density a
 read-only quantities with units, also after save and reopen and in a schema 1 document whose
 outputs were floats; a failed rebuild is one line naming the property and its range, keeps the
 last good shape and is not rebuilt until an input changes; messages name properties
-(FaceBudget, ShapeMode), not command-line flags.
+(FaceBudget, ShapeMode), not command-line flags; Tolerance meshes within it.
 Writes {"ok", "checks", "failures", "log"} to $FREP_TEST_RESULT."""
 
 import json
@@ -175,6 +175,31 @@ def run():
     check("ShapeMode" in blob.Error and "--" not in blob.Error,
           "the exact-mode message names ShapeMode: %r" % blob.Error)
     log("exact mode: %s" % blob.Error)
+    # 6. Tolerance: a mesh-based ball within 0.05 mm of the sphere r = 5 (vertices and face
+    # centres), its volume within area x tolerance; a coarser tolerance takes fewer faces; one
+    # above the model's size is refused by the property's name, keeping the last shape.
+    mball = fw.make_formula(doc, "sphere(5)", "MeshBall")
+    mball.ShapeMode = "Mesh"
+    faces = {}
+    for tol in (0.05, 0.5):
+        mball.Tolerance = tol
+        doc.recompute()
+        s = mball.Shape
+        check(not mball.Error and s.isValid() and len(s.Solids) == 1,
+              "Tolerance %g: one valid solid (%r)" % (tol, mball.Error))
+        far = max([abs(v.Point.Length - 5) for v in s.Vertexes] +
+                  [abs(f.CenterOfMass.Length - 5) for f in s.Faces])
+        check(far <= tol + 1e-6, "Tolerance %g: vertices and face centres within it (%g)" % (tol, far))
+        check(abs(s.Volume - 4 / 3 * math.pi * 125) <= 4 * math.pi * 25 * tol,
+              "Tolerance %g: volume %g" % (tol, s.Volume))
+        faces[tol] = len(s.Faces)
+    check(faces[0.5] < faces[0.05], "a coarser tolerance, fewer faces: %r" % faces)
+    mball.Tolerance = 1000
+    doc.recompute()
+    check(mball.Error.startswith("Tolerance = 1000") and mball.Shape.isValid()
+          and len(mball.Shape.Faces) == faces[0.5],
+          "a tolerance above the size names Tolerance and keeps the shape: %r" % mball.Error)
+    log("tolerance: %r faces; %s" % (faces, mball.Error))
     check(feature.freecad_message("step: face_budget = 0 is out of range; valid: >= 1")
           == "FaceBudget = 0 is out of range; valid: >= 1", "option names become properties")
 

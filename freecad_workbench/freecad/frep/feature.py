@@ -146,11 +146,11 @@ _OPTION_PROPERTIES = {"face_budget": "FaceBudget", "resolution": "Resolution",
 def freecad_message(text, names=None):
     """A libfrep message as FreeCAD shows it: property names instead of parameter names and
     command-line flags (``names``: parameter -> property; the common options are added), and
-    without the "part NAME: " or "step: " head the feature's label replaces."""
+    without the "part NAME: ", "step: " or mesher function head the feature's label replaces."""
     import re
 
     names = dict(_OPTION_PROPERTIES, **(names or {}))
-    text = re.sub(r"^(part \w+|step): ", "", text)
+    text = re.sub(r"^(part \w+|step|mesh_to_tolerance|mesh_shape): ", "", text)
     for pattern, repl in _CLI_WORDING:
         text = re.sub(pattern, repl, text)
 
