@@ -15,7 +15,9 @@
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepLib.hxx>
 #include <BRepOffsetAPI_MakePipeShell.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
+#include <BRepPrimAPI_MakeTorus.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
 #include <GC_MakeArcOfCircle.hxx>
@@ -34,6 +36,7 @@
 #include <algorithm>
 #include <cmath>
 #include <gp_Circ.hxx>
+#include <gp_Pln.hxx>
 #include <iterator>
 #include <memory>
 #include <optional>
@@ -93,27 +96,26 @@ TopoDS_Edge arc_edge(const ProfileSegment& s) {
   return BRepBuilderAPI_MakeEdge(arc.Value());
 }
 
+TopoDS_Edge segment_edge(const ProfileSegment& s, bool gear) {
+  switch (s.kind) {
+    case ProfileSegmentKind::Involute:
+    case ProfileSegmentKind::Fillet:
+      return approximated_edge(s.points);
+    case ProfileSegmentKind::Root:
+    case ProfileSegmentKind::Tip:
+      if (gear) return arc_edge(s);
+      break;
+    case ProfileSegmentKind::Radial:
+    case ProfileSegmentKind::Line:
+      break;
+  }
+  return BRepBuilderAPI_MakeEdge(pnt(s.points.front()), pnt(s.points.back()));
+}
+
 TopoDS_Face outline_face(const std::vector<ProfileSegment>& segments, bool gear) {
   BRepBuilderAPI_MakeWire wire;
   for (const ProfileSegment& s : segments) {
-    TopoDS_Edge e;
-    switch (s.kind) {
-      case ProfileSegmentKind::Involute:
-      case ProfileSegmentKind::Fillet:
-        e = approximated_edge(s.points);
-        break;
-      case ProfileSegmentKind::Root:
-      case ProfileSegmentKind::Tip:
-        e = gear
-                ? arc_edge(s)
-                : TopoDS_Edge(BRepBuilderAPI_MakeEdge(pnt(s.points.front()), pnt(s.points.back())));
-        break;
-      case ProfileSegmentKind::Radial:
-      case ProfileSegmentKind::Line:
-        e = BRepBuilderAPI_MakeEdge(pnt(s.points.front()), pnt(s.points.back()));
-        break;
-    }
-    wire.Add(e);
+    wire.Add(segment_edge(s, gear));
     if (!wire.IsDone()) failed("wire of a gear outline");
   }
   BRepBuilderAPI_MakeFace face(wire.Wire(), true);
@@ -127,9 +129,10 @@ TopoDS_Shape prism(const TopoDS_Face& f, double height) {
   return p.Shape();
 }
 
-// The section turned by k·z radians at height z, from z = 0 to `height`: a pipe along the axis
-// whose normal points at a helix of the same twist (the auxiliary spine).
-TopoDS_Shape twisted(const TopoDS_Face& f, double height, double k, double radius) {
+// The wire `w` in the plane z = 0 turned by k·z radians at height z, from z = 0 to `height`: a
+// pipe along the axis whose normal points at a helix of the same twist (the auxiliary spine). A
+// solid for a closed wire (`solid`), else the shell of the swept edges.
+TopoDS_Shape twisted(const TopoDS_Wire& w, double height, double k, double radius, bool solid) {
   const TopoDS_Wire spine =
       BRepBuilderAPI_MakeWire(BRepBuilderAPI_MakeEdge(gp_Pnt(0, 0, 0), gp_Pnt(0, 0, height)));
   Handle(Geom_CylindricalSurface) cyl = new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), radius);
@@ -139,10 +142,15 @@ TopoDS_Shape twisted(const TopoDS_Face& f, double height, double k, double radiu
   BRepOffsetAPI_MakePipeShell pipe(spine);
   pipe.SetMode(BRepBuilderAPI_MakeWire(helix).Wire(), false, BRepFill_NoContact);
   pipe.SetTolerance(1e-6, 1e-6, 1e-4);
-  pipe.Add(BRepTools::OuterWire(f), false, false);
+  pipe.Add(w, false, false);
   pipe.Build();
-  if (!pipe.IsDone() || !pipe.MakeSolid()) failed("helical gear sweep");
+  if (!pipe.IsDone() || (solid && !pipe.MakeSolid())) failed("helical gear sweep");
   return pipe.Shape();
+}
+
+// The section turned by k·z radians at height z, from z = 0 to `height` (a solid).
+TopoDS_Shape twisted(const TopoDS_Face& f, double height, double k, double radius) {
+  return twisted(BRepTools::OuterWire(f), height, k, radius, true);
 }
 
 // A solid that is a section at z = 0 (planar faces) swept along z from z0 to z1.
@@ -269,6 +277,85 @@ bool has_gear(const model::Shape& s) {
                      [](const model::Shape& c) { return has_gear(c); });
 }
 
+// --- throated gears (a worm wheel) ----------------------------------------------------------
+
+bool is_difference(const model::Shape& s) {
+  return s.kind() == model::NodeKind::Difference || s.kind() == model::NodeKind::RDifference;
+}
+
+// `s` as moves along z of another node: that node and the lift; nullopt for other maps.
+std::optional<std::pair<model::Shape, double>> lifted(const model::Shape& s) {
+  model::Shape c = s;
+  double dz = 0;
+  while (c.kind() == model::NodeKind::Translate) {
+    if (c.param("x") != 0 || c.param("y") != 0) return std::nullopt;
+    dz += c.param("z");
+    c = c.child(0);
+  }
+  return std::pair{c, dz};
+}
+
+// A gear cut by a torus about its axis, and by a bore through it: what lower_throated_gear()
+// builds from a difference of those.
+struct Throated {
+  model::Shape gear;
+  double bore = 0;                        // radius (0: none)
+  double major = 0, minor = 0, lift = 0;  // the torus and its centre's height
+};
+
+std::optional<Throated> throated(const model::Shape& s) {
+  if (!is_difference(s)) return std::nullopt;
+  std::vector<model::Shape> tools(s.children().begin() + 1, s.children().end());
+  model::Shape base = s.child(0);
+  if (is_difference(base)) {
+    tools.insert(tools.end(), base.children().begin() + 1, base.children().end());
+    base = base.child(0);
+  }
+  if (base.kind() != model::NodeKind::InvoluteGear || base.param("herringbone") != 0)
+    return std::nullopt;
+  const double t = base.param("thickness"), tol = 1e-9 * (1 + t);
+  Throated out{base};
+  bool torus = false;
+  for (const model::Shape& tool : tools) {
+    const auto l = lifted(tool);
+    if (!l) return std::nullopt;
+    const auto& [c, dz] = *l;
+    if (c.kind() == model::NodeKind::Torus && !torus) {
+      torus = true;
+      out.major = c.param("R");
+      out.minor = c.param("r");
+      out.lift = dz;
+    } else if (c.kind() == model::NodeKind::Cylinder && out.bore == 0 && dz <= tol &&
+               dz + c.param("h") >= t - tol) {
+      out.bore = c.param("r");
+    } else {
+      return std::nullopt;
+    }
+  }
+  if (!torus) return std::nullopt;
+  return out;
+}
+
+// The faces of `s` (copies) turned by `angle` about z.
+void add_turned(std::vector<TopoDS_Face>& out, const std::vector<TopoDS_Face>& faces,
+                double angle) {
+  gp_Trsf turn;
+  turn.SetRotation(gp::OZ(), angle);
+  for (const TopoDS_Face& f : faces)
+    out.push_back(TopoDS::Face(BRepBuilderAPI_Transform(f, turn, true).Shape()));
+}
+
+TopoDS_Face disc(double r, double z) {
+  const gp_Circ c(gp_Ax2(gp_Pnt(0, 0, z), gp_Dir(0, 0, 1)), r);
+  const TopoDS_Wire w = BRepBuilderAPI_MakeWire(BRepBuilderAPI_MakeEdge(c));
+  return BRepBuilderAPI_MakeFace(gp_Pln(gp_Pnt(0, 0, z), gp_Dir(0, 0, 1)), w, true).Face();
+}
+
+bool is_cap(const TopoDS_Face& f) {
+  const BRepAdaptor_Surface surface(f);
+  return surface.GetType() == GeomAbs_Plane &&
+         std::abs(surface.Plane().Axis().Direction().Z()) > 1 - 1e-12;
+}
 }  // namespace
 
 TopoDS_Shape lower_prism_boolean(const model::Shape& s) {
@@ -337,6 +424,97 @@ TopoDS_Shape lower_gear(const model::Shape& s) {
   fuse.Build();
   if (!fuse.IsDone() || fuse.HasErrors()) failed("fuse of a double helical gear");
   return fuse.Shape();
+}
+
+TopoDS_Shape lower_throated_gear(const model::Shape& s) {
+  const std::optional<Throated> th = throated(s);
+  if (!th) return {};
+  const model::GearProfile g = model::gear_profile(th->gear);
+  const model::GearDimensions d = model::gear_dimensions(g);
+  const double t = th->gear.param("thickness");
+  const double radius = g.module * g.teeth / 2;
+  const double k = std::tan(th->gear.param("helix_angle") * kPi / 180) / radius;
+  const double rf = d.root_radius, ra = d.tip_radius, R = th->major, r = th->minor;
+  // The torus must reach into the teeth only (above the root circle, its centre circle beyond
+  // the tips), and the bore stay inside the root circle.
+  if (!(R - r > rf * (1 + 1e-6) && R > ra && th->bore < rf)) return {};
+  const std::vector<ProfileSegment> segments = model::gear_profile_segments(g, kFlankSamples);
+  const ProfileSegmentKind period[] = {ProfileSegmentKind::Fillet, ProfileSegmentKind::Involute,
+                                       ProfileSegmentKind::Tip,    ProfileSegmentKind::Involute,
+                                       ProfileSegmentKind::Fillet, ProfileSegmentKind::Root};
+  if (segments.size() != 6 * std::size_t(g.teeth)) return {};
+  for (int i = 0; i < 6; ++i)
+    if (segments[i].kind != period[i]) return {};
+
+  // Tooth 0, closed under its foot by the root circle, and the root face from it to tooth 1.
+  BRepBuilderAPI_MakeWire wire;
+  for (int i = 0; i < 5; ++i) wire.Add(segment_edge(segments[i], true));
+  const gp_Circ root_circle(gp::XOY(), rf);
+  GC_MakeArcOfCircle under(root_circle, pnt(segments[0].points.front()),
+                           pnt(segments[4].points.back()), true);
+  if (!under.IsDone()) failed("arc under a gear tooth");
+  wire.Add(BRepBuilderAPI_MakeEdge(under.Value()));
+  if (!wire.IsDone()) failed("wire of a gear tooth");
+  const TopoDS_Face tooth_face = BRepBuilderAPI_MakeFace(wire.Wire(), true).Face();
+  const TopoDS_Shape tooth = k == 0 ? prism(tooth_face, t) : twisted(tooth_face, t, k, radius);
+  const TopoDS_Edge root_edge = segment_edge(segments[5], true);
+  const TopoDS_Shape root_sweep =
+      k == 0 ? BRepPrimAPI_MakePrism(root_edge, gp_Vec(0, 0, t)).Shape()
+             : twisted(BRepBuilderAPI_MakeWire(root_edge).Wire(), t, k, radius, false);
+  TopExp_Explorer root_faces(root_sweep, TopAbs_FACE);
+  if (!root_faces.More()) failed("sweep of a gear's root");
+  const TopoDS_Face root_face = TopoDS::Face(root_faces.Current());
+
+  // The tooth cut by the part of the torus over it: a segment wide enough that its end faces
+  // stay off the tooth (which turns by k·t from end to end), a cut of a few faces.
+  const double margin = 0.1 + 0.5 * (R + r - ra) / R;
+  const double lo = -d.root_foot_angle + std::min(0.0, k * t) - margin;
+  const double hi = d.root_foot_angle + std::max(0.0, k * t) + margin;
+  const gp_Ax2 axes(gp_Pnt(0, 0, th->lift), gp_Dir(0, 0, 1), gp_Dir(std::cos(lo), std::sin(lo), 0));
+  const TopoDS_Shape torus = hi - lo < 1.9 * kPi
+                                 ? BRepPrimAPI_MakeTorus(axes, R, r, hi - lo).Shape()
+                                 : BRepPrimAPI_MakeTorus(axes, R, r).Shape();
+  const TopoDS_Shape cut = section_boolean(model::NodeKind::Difference, tooth, {torus});
+  int solids = 0;
+  for (TopExp_Explorer e(cut, TopAbs_SOLID); e.More(); e.Next()) ++solids;
+  if (solids != 1) return {};
+  // Its faces but the caps and the arc under it (every vertex on the root circle).
+  std::vector<TopoDS_Face> period_faces = {root_face};
+  for (TopExp_Explorer f(cut, TopAbs_FACE); f.More(); f.Next()) {
+    const TopoDS_Face face = TopoDS::Face(f.Current());
+    if (is_cap(face)) continue;
+    bool on_root = true;
+    for (TopExp_Explorer v(face, TopAbs_VERTEX); v.More() && on_root; v.Next()) {
+      const gp_Pnt p = BRep_Tool::Pnt(TopoDS::Vertex(v.Current()));
+      on_root = std::abs(std::hypot(p.X(), p.Y()) - rf) < 1e-6 * (1 + rf);
+    }
+    if (!on_root) period_faces.push_back(face);
+  }
+
+  std::vector<TopoDS_Face> faces;
+  for (int j = 0; j < g.teeth; ++j) add_turned(faces, period_faces, j * d.pitch_angle);
+  // The end faces: the outline, inside the torus's circle in their plane and outside the bore.
+  const TopoDS_Face outline = outline_face(segments, true);
+  gp_Trsf top;
+  top.SetRotation(gp::OZ(), k * t);
+  top.SetTranslationPart(gp_Vec(0, 0, t));
+  for (const double z : {0.0, t}) {
+    TopoDS_Shape cap =
+        z == 0 ? TopoDS_Shape(outline) : BRepBuilderAPI_Transform(outline, top, true).Shape();
+    const double dz = z - th->lift;
+    if (std::abs(dz) < r) {
+      const double w = std::sqrt(r * r - dz * dz);
+      if (R - w < ra) cap = section_boolean(model::NodeKind::Intersection, cap, {disc(R - w, z)});
+    }
+    if (th->bore > 0) cap = section_boolean(model::NodeKind::Difference, cap, {disc(th->bore, z)});
+    for (TopExp_Explorer f(cap, TopAbs_FACE); f.More(); f.Next())
+      faces.push_back(TopoDS::Face(f.Current()));
+  }
+  if (th->bore > 0) {
+    TopoDS_Face bore = BRepPrimAPI_MakeCylinder(th->bore, t).Face();
+    faces.push_back(bore);
+  }
+  return sewn_solid(faces, 1e-5);
 }
 
 TopoDS_Shape lower_rack(const model::Shape& s) {

@@ -39,6 +39,13 @@ TopoDS_Shape lower_rack(const model::Shape& rack);
 /// boolean instead of a 3D one (lower_gear.cpp). A null shape for anything else, and when the
 /// section is not one face.
 TopoDS_Shape lower_prism_boolean(const model::Shape& s);
+/// A gear (spur or helical, InvoluteGear) less a torus about its axis that reaches into its
+/// teeth only, and less a bore through it (a throated worm wheel: difference(difference(gear,
+/// bore), torus) or the same without the bore), built without a boolean of the whole gear: one
+/// tooth cut by the torus, its faces and the root face between teeth turned round to every tooth,
+/// sewn to the end faces (cut in their plane) and the bore (lower_gear.cpp). A null shape for
+/// anything else, and when the pieces do not sew into one valid solid.
+TopoDS_Shape lower_throated_gear(const model::Shape& s);
 /// A BevelGear node as a solid sewn from its cones' faces (lower_bevel.cpp). Throws
 /// Error(Unsupported) where bevel_gear_lowers() is false.
 TopoDS_Shape lower_bevel_gear(const model::Shape& gear);
