@@ -491,5 +491,34 @@ TEST(worm_wheel, ThroatOuterAndRootDiametersAndTheLeadAngleAsHelix) {
   EXPECT_TRUE(test::is_valid_solid(mesh::mesh_shape(s)));
 }
 
+// DIN 3975's tip half a module above the throat makes wheels of few teeth pointed: their tip is
+// lowered towards the throat, keeping a land, and the throat still cuts it in the middle.
+TEST(worm_wheel, FewTeethKeepATipLand) {
+  const double m = 1, q = 10;
+  for (const int z2 : {10, 13, 16}) {
+    SCOPED_TRACE(z2);
+    const Shape s = part_shape("worm_wheel", {{"teeth", z2}});
+    Probe f(s);
+    const double r2 = z2 * m / 2, b2 = 2 * m * std::sqrt(q + 1);
+    auto centre = [&](double h) { return h * (1 / q) / r2; };
+    const double tip =
+        crossing([&](double r) { return f.polar(r, centre(0.01), 0.01); }, r2, r2 + 3 * m);
+    EXPECT_GT(tip, r2 + 1.05 * m);
+    EXPECT_LT(tip, r2 + 1.5 * m);
+    EXPECT_NEAR(
+        crossing([&](double r) { return f.polar(r, centre(b2 / 2), b2 / 2); }, r2, r2 + 3 * m),
+        r2 + m, 1e-6);
+    // A land: the tooth is still solid a little inside the tip circle, on either side of its
+    // centre line by a few hundredths of a module.
+    for (const double side : {-1.0, 1.0})
+      EXPECT_LT(f.polar(tip - 1e-3, centre(0.01) + side * 0.02 * m / tip, 0.01), 0);
+  }
+  // 30 teeth keep the standard tip.
+  const Shape s = part_shape("worm_wheel", {{"teeth", 30}});
+  Probe f(s);
+  EXPECT_NEAR(crossing([&](double r) { return f.polar(r, 0.01 * 0.1 / 15, 0.01); }, 15, 18), 16.5,
+              1e-6);
+}
+
 }  // namespace
 }  // namespace frep

@@ -4,16 +4,23 @@
 #include "frep/exchange/brep.hpp"
 
 #include <gtest/gtest.h>
+#include <BRepAlgoAPI_Cut.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepGProp.hxx>
+#include <GProp_GProps.hxx>
+#include <TopExp_Explorer.hxx>
 
 #include <cmath>
 #include <numbers>
 
 #include "frep/error.hpp"
+#include "frep/field/bounds.hpp"
 #include "frep/mesh/mass_properties.hpp"
 #include "frep/mesh/mesher.hpp"
 #include "frep/model.hpp"
 #include "frep/model/gear.hpp"
 #include "frep/model/gear_bevel.hpp"
+#include "frep/parts/part.hpp"
 #include "frep/parts/samples.hpp"
 #include "step_read.hpp"
 // White box: the writer's check of an exact BRep against its model (a private header).
@@ -280,6 +287,50 @@ TEST(ToBrep, BevelGearIsSewnFromItsCones) {
     const Box3 world = Box3::from_corners(Vec3(-20, -20, -1), Vec3(20, 20, 20));
     EXPECT_LT(step::surface_deviation(step::lower_exact(s, world, {}), s, 0.01), 1e-3);
   }
+}
+
+// A throated worm wheel is one tooth cut by the torus, turned round and sewn: the same solid as
+// OCCT's boolean of the whole gear with the torus (the general construction), for a torus that
+// stays off the end faces (the defaults, a large count) and one that reaches them (a narrow face
+// width), fillets that meet (no root arc), no bore, a steep lead.
+TEST(ToBrep, ThroatedWormWheelIsOneToothCutAndTurnedRound) {
+  const std::vector<parts::Values> cases = {
+      {},
+      {{"face_width", 3}},                              // the torus cuts both end faces
+      {{"face_width", 3}, {"bore", 0}, {"starts", 4}},  // ... with no bore, a steep lead
+      {{"teeth", 10}, {"pressure_angle", 30}},          // fillets that meet
+      {{"teeth", 60}, {"diameter_quotient", 20}},       // a larger count
+  };
+  for (const parts::Values& v : cases) {
+    std::string name;
+    for (const auto& [k, x] : v) name += k + "=" + std::to_string(x) + " ";
+    SCOPED_TRACE(name);
+    const Shape s = parts::build(*parts::find_part("worm_wheel"), v).at(0).shape;
+    const TopoDS_Shape built = step::lower_throated_gear(s);
+    ASSERT_FALSE(built.IsNull());
+    EXPECT_TRUE(BRepCheck_Analyzer(built).IsValid());
+    std::size_t solids = 0;
+    for (TopExp_Explorer e(built, TopAbs_SOLID); e.More(); e.Next()) ++solids;
+    EXPECT_EQ(solids, 1u);
+    const Box3 world = field::bounds(s);
+    EXPECT_LT(step::surface_deviation(built, s, 0.01), 0.01);
+    // The general construction: the gear (less its bore) cut by the torus.
+    ASSERT_EQ(s.kind(), NodeKind::Difference);
+    const TopoDS_Shape whole = BRepAlgoAPI_Cut(step::lower_exact(s.child(0), world, {}),
+                                               step::lower_exact(s.child(1), world, {}))
+                                   .Shape();
+    GProp_GProps a, b;
+    BRepGProp::VolumeProperties(built, a, 1e-7);
+    BRepGProp::VolumeProperties(whole, b, 1e-7);
+    EXPECT_NEAR(a.Mass(), b.Mass(), 1e-6 * b.Mass());
+    EXPECT_NEAR(a.CentreOfMass().Distance(b.CentreOfMass()), 0, 1e-6);
+  }
+  // Through exact mode's writer path: the same solid.
+  const Shape s = parts::build(*parts::find_part("worm_wheel"), {{"face_width", 3}}).at(0).shape;
+  const auto r = exact_brep(s);
+  EXPECT_TRUE(r.valid);
+  EXPECT_EQ(r.solids, 1u);
+  EXPECT_EQ(r.closed_shells, 1u);
 }
 
 TEST(ToBrep, RackIsAPrismOfItsOutline) {

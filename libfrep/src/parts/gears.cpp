@@ -568,6 +568,16 @@ Part worm_part() {
       }};
 }
 
+// True when the teeth of `g` keep a land of at least `land` (mm) on their tip circle.
+bool keeps_tip_land(const GearSpec& g, double land) {
+  try {
+    const model::GearDimensions d = model::gear_dimensions(transverse_profile(g));
+    return 2 * d.tip_radius * model::flank_half_angle(d, d.tip_radius) >= land;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
 Part worm_wheel_part() {
   std::vector<Parameter> params = worm_common_parameters();
   params.insert(params.begin() + 1,
@@ -595,11 +605,25 @@ Part worm_wheel_part() {
             g.pressure_angle = w.pressure_angle;
             g.helix_angle = w.lead_angle() * 180 / kPi;
             g.clearance = w.clearance;
-            g.tip_shortening = -0.5;
             g.transverse = true;
+            // On wheels of few teeth (below about 17 at 20 deg) that tip comes to a point: it is
+            // lowered towards the throat in steps of 0.05 m to the first that keeps a tip land of
+            // 0.05 m, and down to the throat (no throat cut left) when none does.
+            g.tip_shortening = -0.5;
+            while (g.tip_shortening < -0.05 + 1e-9 && !keeps_tip_land(g, 0.05 * m))
+              g.tip_shortening += 0.05;
+            g.tip_shortening = std::round(g.tip_shortening * 20) / 20;
+            if (g.tip_shortening != -0.5)
+              note("part " + std::string(part) + ": teeth = " + std::to_string(z2) +
+                   " would come to a point on the tip circle half a module above the throat; the "
+                   "tip is " +
+                   format_number(-g.tip_shortening) + " module above the throat instead");
             const GearBody body = gear_body(part, g, b2, v.at("bore"), false);
             const Shape wheel =
-                model::subtract(body.shape, model::translate(model::torus(a, rt), 0, 0, b2 / 2));
+                g.tip_shortening == 0
+                    ? body.shape
+                    : model::subtract(body.shape,
+                                      model::translate(model::torus(a, rt), 0, 0, b2 / 2));
             return std::vector<Body>{{"wheel", wheel, steel()}};
           }};
 }

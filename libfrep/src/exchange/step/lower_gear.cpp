@@ -439,11 +439,13 @@ TopoDS_Shape lower_throated_gear(const model::Shape& s) {
   // the tips), and the bore stay inside the root circle.
   if (!(R - r > rf * (1 + 1e-6) && R > ra && th->bore < rf)) return {};
   const std::vector<ProfileSegment> segments = model::gear_profile_segments(g, kFlankSamples);
+  // Per tooth: Fillet, Involute, Tip, Involute, Fillet and, unless the fillets meet, Root.
   const ProfileSegmentKind period[] = {ProfileSegmentKind::Fillet, ProfileSegmentKind::Involute,
                                        ProfileSegmentKind::Tip,    ProfileSegmentKind::Involute,
                                        ProfileSegmentKind::Fillet, ProfileSegmentKind::Root};
-  if (segments.size() != 6 * std::size_t(g.teeth)) return {};
-  for (int i = 0; i < 6; ++i)
+  const std::size_t per = segments.size() / std::size_t(g.teeth);
+  if ((per != 5 && per != 6) || segments.size() != per * std::size_t(g.teeth)) return {};
+  for (std::size_t i = 0; i < per; ++i)
     if (segments[i].kind != period[i]) return {};
 
   // Tooth 0, closed under its foot by the root circle, and the root face from it to tooth 1.
@@ -457,13 +459,16 @@ TopoDS_Shape lower_throated_gear(const model::Shape& s) {
   if (!wire.IsDone()) failed("wire of a gear tooth");
   const TopoDS_Face tooth_face = BRepBuilderAPI_MakeFace(wire.Wire(), true).Face();
   const TopoDS_Shape tooth = k == 0 ? prism(tooth_face, t) : twisted(tooth_face, t, k, radius);
-  const TopoDS_Edge root_edge = segment_edge(segments[5], true);
-  const TopoDS_Shape root_sweep =
-      k == 0 ? BRepPrimAPI_MakePrism(root_edge, gp_Vec(0, 0, t)).Shape()
-             : twisted(BRepBuilderAPI_MakeWire(root_edge).Wire(), t, k, radius, false);
-  TopExp_Explorer root_faces(root_sweep, TopAbs_FACE);
-  if (!root_faces.More()) failed("sweep of a gear's root");
-  const TopoDS_Face root_face = TopoDS::Face(root_faces.Current());
+  std::vector<TopoDS_Face> period_faces;
+  if (per == 6) {
+    const TopoDS_Edge root_edge = segment_edge(segments[5], true);
+    const TopoDS_Shape root_sweep =
+        k == 0 ? BRepPrimAPI_MakePrism(root_edge, gp_Vec(0, 0, t)).Shape()
+               : twisted(BRepBuilderAPI_MakeWire(root_edge).Wire(), t, k, radius, false);
+    TopExp_Explorer root_faces(root_sweep, TopAbs_FACE);
+    if (!root_faces.More()) failed("sweep of a gear's root");
+    period_faces.push_back(TopoDS::Face(root_faces.Current()));
+  }
 
   // The tooth cut by the part of the torus over it: a segment wide enough that its end faces
   // stay off the tooth (which turns by k·t from end to end), a cut of a few faces.
@@ -479,7 +484,6 @@ TopoDS_Shape lower_throated_gear(const model::Shape& s) {
   for (TopExp_Explorer e(cut, TopAbs_SOLID); e.More(); e.Next()) ++solids;
   if (solids != 1) return {};
   // Its faces but the caps and the arc under it (every vertex on the root circle).
-  std::vector<TopoDS_Face> period_faces = {root_face};
   for (TopExp_Explorer f(cut, TopAbs_FACE); f.More(); f.Next()) {
     const TopoDS_Face face = TopoDS::Face(f.Current());
     if (is_cap(face)) continue;
