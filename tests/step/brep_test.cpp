@@ -333,6 +333,34 @@ TEST(ToBrep, ThroatedWormWheelIsOneToothCutAndTurnedRound) {
   EXPECT_EQ(r.closed_shells, 1u);
 }
 
+// A bevel gear's bore is a hole in its two discs and a cylinder between them, sewn with the
+// rest: the solid OCCT's boolean cut of the bore gives.
+TEST(ToBrep, BevelGearBoreIsSewnIn) {
+  for (const auto& [part, body] : {std::pair{"bevel_gear", 0}, std::pair{"bevel_gear_pair", 1}}) {
+    SCOPED_TRACE(part);
+    Shape s = parts::build(*parts::find_part(part), {}).at(body).shape;
+    while (s.kind() == NodeKind::Translate || s.kind() == NodeKind::Rotate) s = s.child(0);
+    ASSERT_EQ(s.kind(), NodeKind::Difference);
+    const TopoDS_Shape built = step::lower_bored_bevel_gear(s);
+    ASSERT_FALSE(built.IsNull());
+    EXPECT_TRUE(BRepCheck_Analyzer(built).IsValid());
+    const Box3 world = field::bounds(s);
+    const TopoDS_Shape cut = BRepAlgoAPI_Cut(step::lower_exact(s.child(0), world, {}),
+                                             step::lower_exact(s.child(1), world, {}))
+                                 .Shape();
+    GProp_GProps a, b;
+    BRepGProp::VolumeProperties(built, a, 1e-7);
+    BRepGProp::VolumeProperties(cut, b, 1e-7);
+    EXPECT_NEAR(a.Mass(), b.Mass(), 1e-6 * b.Mass());
+    EXPECT_NEAR(a.CentreOfMass().Distance(b.CentreOfMass()), 0, 1e-6);
+    std::size_t faces = 0, cut_faces = 0;
+    for (TopExp_Explorer e(built, TopAbs_FACE); e.More(); e.Next()) ++faces;
+    for (TopExp_Explorer e(cut, TopAbs_FACE); e.More(); e.Next()) ++cut_faces;
+    EXPECT_EQ(faces, cut_faces);
+    EXPECT_LT(step::surface_deviation(built, s, 0.01), 0.01);
+  }
+}
+
 TEST(ToBrep, RackIsAPrismOfItsOutline) {
   RackProfile p;
   p.module = 2;

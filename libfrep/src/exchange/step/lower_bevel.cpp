@@ -10,6 +10,7 @@
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepFill.hxx>
 #include <BRepLib.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRep_Builder.hxx>
 #include <GeomAPI_PointsToBSpline.hxx>
 #include <GeomProjLib.hxx>
@@ -103,7 +104,18 @@ class Bevel {
     return h;
   }
 
-  TopoDS_Shape solid() const {
+  double height() const { return d_.height; }
+
+  // The radius of the flat disc at the toe (inside its root circle); 0 without a lowering.
+  double toe_disc_radius() const {
+    const std::optional<HalfTooth> h = half_tooth();
+    if (!h) return 0;
+    const double Re = d_.cone_distance, k = d_.inner_cone_distance / Re;
+    return k * Re / std::cos(h->root_polar - d_.pitch_angle) * std::sin(h->root_polar);
+  }
+
+  // The solid, less a bore of radius `bore` (0: none) along its axis, inside the toe disc.
+  TopoDS_Shape solid(double bore = 0) const {
     const std::optional<HalfTooth> half = half_tooth();
     if (!half)
       throw Error(ErrorCode::Unsupported, "bevel_gear",
@@ -210,9 +222,25 @@ class Bevel {
     if (!disc_wire.IsDone()) failed("wire of a bevel gear's back");
     BRepBuilderAPI_MakeFace disc(gp_Pln(gp::XOY()), disc_wire.Wire(), true);
     if (!disc.IsDone()) failed("back face of a bevel gear");
-    faces.push_back(disc.Face());
+    // The bore: a hole in both discs and the cylinder between them.
+    const double toe_z = apex * (1 - k);
+    auto bored = [&](const TopoDS_Face& f, double z) -> TopoDS_Face {
+      if (bore <= 0) return f;
+      TopoDS_Wire hole = BRepBuilderAPI_MakeWire(
+          BRepBuilderAPI_MakeEdge(gp_Circ(gp_Ax2(gp_Pnt(0, 0, z), gp_Dir(0, 0, 1)), bore)));
+      hole.Reverse();
+      BRepBuilderAPI_MakeFace with_hole(f);
+      with_hole.Add(hole);
+      if (!with_hole.IsDone()) failed("bore of a bevel gear");
+      return with_hole.Face();
+    };
+    faces.push_back(bored(disc.Face(), 0));
     const TopoDS_Shape toe_disc = scaled(disc.Face());
-    faces.push_back(TopoDS::Face(toe_disc));
+    faces.push_back(bored(TopoDS::Face(toe_disc), toe_z));
+    if (bore > 0) {
+      if (!(bore < k * heel_root * (1 - 1e-9))) failed("bore of a bevel gear");
+      faces.push_back(BRepPrimAPI_MakeCylinder(bore, toe_z).Face());
+    }
     TopoDS_Shape sewn = sewn_solid(faces, 1e-5);
     if (sewn.IsNull()) failed("sewing of a bevel gear");
     return sewn;
@@ -257,6 +285,27 @@ bool bevel_gear_lowers(const model::Shape& s) {
 
 TopoDS_Shape lower_bevel_gear(const model::Shape& s) {
   return Bevel(s).solid();
+}
+
+TopoDS_Shape lower_bored_bevel_gear(const model::Shape& s) {
+  using model::NodeKind;
+  if ((s.kind() != NodeKind::Difference && s.kind() != NodeKind::RDifference) ||
+      s.children().size() != 2 || s.child(0).kind() != NodeKind::BevelGear)
+    return {};
+  // The bore: a cylinder about the axis, moved along it, through both discs.
+  model::Shape c = s.child(1);
+  double dz = 0;
+  while (c.kind() == NodeKind::Translate) {
+    if (c.param("x") != 0 || c.param("y") != 0) return {};
+    dz += c.param("z");
+    c = c.child(0);
+  }
+  if (c.kind() != NodeKind::Cylinder || !bevel_gear_lowers(s.child(0))) return {};
+  const Bevel bevel(s.child(0));
+  const double bore = c.param("r");
+  if (!(dz < 0 && dz + c.param("h") > bevel.height()) || !(bore < bevel.toe_disc_radius()))
+    return {};
+  return bevel.solid(bore);
 }
 
 }  // namespace frep::exchange::step

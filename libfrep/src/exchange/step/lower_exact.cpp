@@ -319,6 +319,8 @@ class Lowerer {
         if (const TopoDS_Shape p = lower_prism_boolean(s); !p.IsNull()) return p;
         if (subs_.empty())
           if (const TopoDS_Shape p = lower_throated_gear(s); !p.IsNull()) return p;
+        if (subs_.empty())
+          if (const TopoDS_Shape p = lower_bored_bevel_gear(s); !p.IsNull()) return p;
         return sharp_boolean(s, world);
       case NodeKind::Translate:
       case NodeKind::Rotate:

@@ -49,6 +49,10 @@ TopoDS_Shape lower_throated_gear(const model::Shape& s);
 /// A BevelGear node as a solid sewn from its cones' faces (lower_bevel.cpp). Throws
 /// Error(Unsupported) where bevel_gear_lowers() is false.
 TopoDS_Shape lower_bevel_gear(const model::Shape& gear);
+/// A BevelGear node less a bore (a cylinder about its axis, moved along it, through both of
+/// its flat discs) as one sewn solid, the bore's holes in the discs and its cylinder among the
+/// faces: no boolean (lower_bevel.cpp). A null shape for anything else.
+TopoDS_Shape lower_bored_bevel_gear(const model::Shape& s);
 
 /// A cylinder about the z axis (radius `rc`, from z = `za` to `zb`) united with a helical sweep
 /// about it of `n` whole turns of `pitch` along a helix of radius `spine_radius`, sewn without a
