@@ -36,7 +36,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kFlankSamples = 48;
 // The heel curves' B-splines (3D, fitted to exact points): the ruled faces take their poles.
-constexpr double kCurveTolerance = 1e-5;  // mm
+// A tenth of the 1e-3 mm the outline is held to: at 1e-5 a fillet took 23 poles of degree 7,
+// and the pair's faces cost a fifth more to write, read back and integrate.
+constexpr double kCurveTolerance = 1e-4;  // mm
 
 [[noreturn]] void failed(const std::string& what) {
   throw Error(ErrorCode::Evaluation, "step", "step: OpenCASCADE " + what + " failed");
