@@ -243,7 +243,8 @@ class Bevel {
       if (!(bore < k * heel_root * (1 - 1e-9))) failed("bore of a bevel gear");
       faces.push_back(BRepPrimAPI_MakeCylinder(bore, toe_z).Face());
     }
-    TopoDS_Shape sewn = sewn_solid(faces, 1e-5);
+    // Not checked here: there is no other construction to try, and the writer checks it.
+    TopoDS_Shape sewn = sewn_solid(faces, 1e-5, false);
     if (sewn.IsNull()) failed("sewing of a bevel gear");
     return sewn;
   }

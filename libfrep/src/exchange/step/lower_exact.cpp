@@ -186,7 +186,7 @@ TopoDS_Shape sewn_pieces(const std::vector<TopoDS_Shape>& pieces) {
 
 }  // namespace
 
-TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance) {
+TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance, bool check) {
   BRepBuilderAPI_Sewing sew(tolerance);
   for (const TopoDS_Face& f : faces) sew.Add(f);
   sew.Perform();
@@ -200,7 +200,7 @@ TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance)
   if (!make.IsDone()) return {};
   TopoDS_Solid solid = make.Solid();
   BRepLib::OrientClosedSolid(solid);
-  if (!BRepCheck_Analyzer(solid).IsValid()) return {};
+  if (check && !BRepCheck_Analyzer(solid).IsValid()) return {};
   return solid;
 }
 

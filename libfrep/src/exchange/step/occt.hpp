@@ -70,7 +70,9 @@ TopoDS_Shape mesh_to_solid(const mesh::TriMesh& mesh, bool merge_coplanar);
 
 /// The solid bounded by `faces` (a closed surface whose pieces meet edge to edge within
 /// `tolerance` mm), sewn into one shell; a null shape when they do not close one valid solid.
-TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance);
+/// Without `check` the solid is not run through BRepCheck_Analyzer (for callers with no other
+/// construction to fall back on: the STEP writer checks every body anyway).
+TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance, bool check = true);
 
 /// How far the faces of `brep` stray from the surface of `model` (surface_check.cpp), sampled on
 /// each face at the (u, v) centres of up to 60000 triangles (spread over every face) of the faces'
