@@ -293,7 +293,7 @@ TEST(ToBrep, BevelGearIsSewnFromItsCones) {
 // OCCT's boolean of the whole gear with the torus (the general construction), for a torus that
 // stays off the end faces (the defaults, a large count) and one that reaches them (a narrow face
 // width), fillets that meet (no root arc), no bore, a steep lead.
-TEST(ToBrep, ThroatedWormWheelIsOneToothCutAndTurnedRound) {
+TEST(ToBrep, ThroatedGearIsOneToothCutAndTurnedRound) {
   const std::vector<parts::Values> cases = {
       {},
       {{"face_width", 3}},                              // the torus cuts both end faces

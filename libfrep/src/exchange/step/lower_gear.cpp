@@ -3,7 +3,8 @@
 // exact involute and fillet points, circular tip and root arcs, straight flanks), a planar face,
 // and a prism (spur, rack) or a pipe shell whose section turns with a helix (helical gears).
 // Booleans of such prisms (a ring gear's tooth spaces, a gear's bore) are made in the plane of
-// their sections and extruded once.
+// their sections and extruded once; a gear less a torus about its axis (a worm wheel's throat)
+// is one tooth cut by the torus, turned round and sewn.
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
@@ -472,7 +473,7 @@ TopoDS_Shape lower_throated_gear(const model::Shape& s) {
 
   // The tooth cut by the part of the torus over it: a segment wide enough that its end faces
   // stay off the tooth (which turns by k·t from end to end), a cut of a few faces.
-  const double margin = 0.1 + 0.5 * (R + r - ra) / R;
+  const double margin = 0.1;  // rad, beyond the tooth's feet (its fillets stay inside them)
   const double lo = -d.root_foot_angle + std::min(0.0, k * t) - margin;
   const double hi = d.root_foot_angle + std::max(0.0, k * t) + margin;
   const gp_Ax2 axes(gp_Pnt(0, 0, th->lift), gp_Dir(0, 0, 1), gp_Dir(std::cos(lo), std::sin(lo), 0));
