@@ -508,10 +508,10 @@ TEST(worm_wheel, FewTeethKeepATipLand) {
     EXPECT_NEAR(
         crossing([&](double r) { return f.polar(r, centre(b2 / 2), b2 / 2); }, r2, r2 + 3 * m),
         r2 + m, 1e-6);
-    // A land: the tooth is still solid a little inside the tip circle, on either side of its
-    // centre line by a few hundredths of a module.
+    // A land of 0.01 m: the tooth is still solid just inside the tip circle, on either side
+    // of its centre line by 0.004 m.
     for (const double side : {-1.0, 1.0})
-      EXPECT_LT(f.polar(tip - 1e-3, centre(0.01) + side * 0.02 * m / tip, 0.01), 0);
+      EXPECT_LT(f.polar(tip - 1e-4, centre(0.01) + side * 0.004 * m / tip, 0.01), 0);
   }
   // 30 teeth keep the standard tip.
   const Shape s = part_shape("worm_wheel", {{"teeth", 30}});

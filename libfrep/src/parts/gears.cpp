@@ -606,11 +606,11 @@ Part worm_wheel_part() {
             g.helix_angle = w.lead_angle() * 180 / kPi;
             g.clearance = w.clearance;
             g.transverse = true;
-            // On wheels of few teeth (below about 17 at 20 deg) that tip comes to a point: it is
-            // lowered towards the throat in steps of 0.05 m to the first that keeps a tip land of
-            // 0.05 m, and down to the throat (no throat cut left) when none does.
+            // On wheels of few teeth (below 18 at 20 deg) that tip comes to a point: it is lowered
+            // towards the throat in steps of 0.05 m to the first that keeps a tip land of 0.01 m,
+            // and down to the throat (no throat cut left) when none does.
             g.tip_shortening = -0.5;
-            while (g.tip_shortening < -0.05 + 1e-9 && !keeps_tip_land(g, 0.05 * m))
+            while (g.tip_shortening < -0.05 + 1e-9 && !keeps_tip_land(g, 0.01 * m))
               g.tip_shortening += 0.05;
             g.tip_shortening = std::round(g.tip_shortening * 20) / 20;
             if (g.tip_shortening != -0.5)
