@@ -193,7 +193,7 @@ TopoDS_Shape sewn_pieces(const std::vector<TopoDS_Shape>& pieces) {
 
 }  // namespace
 
-TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance) {
+TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance, bool check) {
   BRepBuilderAPI_Sewing sew(tolerance);
   for (const TopoDS_Face& f : faces) sew.Add(f);
   sew.Perform();
@@ -207,7 +207,7 @@ TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance)
   if (!make.IsDone()) return {};
   TopoDS_Solid solid = make.Solid();
   BRepLib::OrientClosedSolid(solid);
-  if (!BRepCheck_Analyzer(solid).IsValid()) return {};
+  if (check && !BRepCheck_Analyzer(solid).IsValid()) return {};
   return solid;
 }
 
@@ -324,6 +324,10 @@ class Lowerer {
       case NodeKind::RIntersection:
       case NodeKind::RDifference:
         if (const TopoDS_Shape p = lower_prism_boolean(s); !p.IsNull()) return p;
+        if (subs_.empty())
+          if (const TopoDS_Shape p = lower_throated_gear(s); !p.IsNull()) return p;
+        if (subs_.empty())
+          if (const TopoDS_Shape p = lower_bored_bevel_gear(s); !p.IsNull()) return p;
         return sharp_boolean(s, world);
       case NodeKind::Translate:
       case NodeKind::Rotate:

@@ -39,9 +39,20 @@ TopoDS_Shape lower_rack(const model::Shape& rack);
 /// boolean instead of a 3D one (lower_gear.cpp). A null shape for anything else, and when the
 /// section is not one face.
 TopoDS_Shape lower_prism_boolean(const model::Shape& s);
+/// A gear (spur or helical, InvoluteGear) less a torus about its axis that reaches into its
+/// teeth only, and less a bore through it (a throated worm wheel: difference(difference(gear,
+/// bore), torus) or the same without the bore), built without a boolean of the whole gear: one
+/// tooth cut by the torus, its faces and the root face between teeth turned round to every tooth,
+/// sewn to the end faces (cut in their plane) and the bore (lower_gear.cpp). A null shape for
+/// anything else, and when the pieces do not sew into one valid solid.
+TopoDS_Shape lower_throated_gear(const model::Shape& s);
 /// A BevelGear node as a solid sewn from its cones' faces (lower_bevel.cpp). Throws
 /// Error(Unsupported) where bevel_gear_lowers() is false.
 TopoDS_Shape lower_bevel_gear(const model::Shape& gear);
+/// A BevelGear node less a bore (a cylinder about its axis, moved along it, through both of
+/// its flat discs) as one sewn solid, the bore's holes in the discs and its cylinder among the
+/// faces: no boolean (lower_bevel.cpp). A null shape for anything else.
+TopoDS_Shape lower_bored_bevel_gear(const model::Shape& s);
 
 /// A cylinder about the z axis (radius `rc`, from z = `za` to `zb`) united with a helical sweep
 /// about it of `n` whole turns of `pitch` along a helix of radius `spine_radius`, sewn without a
@@ -72,7 +83,9 @@ TopoDS_Shape mesh_to_solid(const mesh::TriMesh& mesh, bool merge_coplanar);
 
 /// The solid bounded by `faces` (a closed surface whose pieces meet edge to edge within
 /// `tolerance` mm), sewn into one shell; a null shape when they do not close one valid solid.
-TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance);
+/// Without `check` the solid is not run through BRepCheck_Analyzer (for callers with no other
+/// construction to fall back on: the STEP writer checks every body anyway).
+TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance, bool check = true);
 
 /// How far the faces of `brep` stray from the surface of `model` (surface_check.cpp), sampled on
 /// each face at the (u, v) centres of up to 60000 triangles (spread over every face) of the faces'
