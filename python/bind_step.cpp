@@ -35,7 +35,8 @@ py::dict body_dict(const exchange::BrepBody& b) {
   return py::dict("name"_a = b.name, "brep"_a = py::bytes(b.brep).attr("decode")("latin-1"),
                   "exact"_a = b.exact, "mesh_reason"_a = b.mesh_reason, "solids"_a = b.solids,
                   "faces"_a = b.faces, "triangles"_a = b.triangles, "mesh_error"_a = b.mesh_error,
-                  "volume"_a = b.volume, "bbox"_a = box_to_tuple(b.bbox), "color"_a = color);
+                  "volume"_a = b.volume, "area"_a = b.area, "bbox"_a = box_to_tuple(b.bbox),
+                  "color"_a = color);
 }
 
 // write_step() as a job: a cancel that comes after its last check removes the file it wrote.
@@ -109,7 +110,7 @@ the file does not read.)");
       "progress"_a = py::none(),
       R"(The BRep of every body of `model` (a Shape, Body, list or FrepFile), as dicts: name,
 brep (OCCT BREP text: FreeCAD reads it with Part.Shape().importBrepFromString), exact, mesh_reason,
-solids, faces, triangles, mesh_error (mm), volume (mm^3), bbox, color.
+solids, faces, triangles, mesh_error (mm), volume (mm^3), area (mm^2), bbox, color.
 mode: 'exact' (refuse non-analytic bodies), 'mesh' or 'auto' (exact where analytic).
 face_budget: most planar faces of the mesh-based parts in total; tolerance: > 0 meshes them
 within that many mm of the true surface (mesh_to_tolerance; resolution then caps the cell);

@@ -105,11 +105,14 @@ def check_against_reference(obj, bodies, resolution, name):
         # 3 %: the mesher's chords cut into curved faces by up to about a cell.
         check(rel_close(shape.Volume, ref, 3e-2),
               "%s: volume %.2f vs %.2f mm^3 enclosed by libfrep's mesh" % (name, shape.Volume, ref))
-    # The output is the sum over solids; a compound's Volume is integrated apart (0.3 % off
-    # on the quadrics sample).
-    check(rel_close(obj.Volume.Value, sum(s.Volume for s in shape.Solids), 1e-6)
+    # The output is libfrep's adaptive integration of the solids. FreeCAD's fixed Gauss rule is
+    # off it by up to 0.36 % (the quadrics sample: 667.03 mm^3 where the adaptive rule gives
+    # 664.62 and a mesh at 0.05 mm 664.56), and a compound's Volume is integrated apart.
+    solids = sum(s.Volume for s in shape.Solids)
+    check(rel_close(obj.Volume.Value, solids, 5e-3)
           and rel_close(obj.Volume.Value, shape.Volume, 5e-3),
-          "%s: Volume output property" % name)
+          "%s: Volume output property %.6g vs FreeCAD's %.6g over the solids"
+          % (name, obj.Volume.Value, solids))
     log("%s (%s): %d solids, %d faces, volume %.1f (mesh %s) mm^3, mass %.4g kg"
         % (name, obj.ShapeMode, len(shape.Solids), len(shape.Faces), shape.Volume,
            "%.1f" % ref if ref is not None else "-", obj.Mass.getValueAs("kg")))

@@ -214,6 +214,8 @@ class BrepTest(unittest.TestCase):
         self.assertTrue(b["exact"])
         self.assertEqual(b["solids"], 1)
         self.assertAlmostEqual(b["volume"], math.pi * 9 * 10 - 4 * 10, delta=1e-6 * b["volume"])
+        area = 2 * math.pi * 3 * 10 + 8 * 10 + 2 * (math.pi * 9 - 4)
+        self.assertAlmostEqual(b["area"], area, delta=1e-6 * area)
         self.assertIn("CASCADE Topology", b["brep"])  # OCCT BREP text
 
     def test_mesh_based_body_within_a_tolerance(self):

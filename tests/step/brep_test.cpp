@@ -419,6 +419,16 @@ TEST(ToBrep, MeshModeIsWithinTheMeshError) {
   EXPECT_NEAR(b.volume, r.volume, 1e-6 * r.volume);
 }
 
+// The area a body reports (FreeCAD's Area, the STEP validation property): a cylinder r = 3,
+// h = 10 with a 2 x 2 square hole along its axis, 2 pi r h + 4 x 2 h + 2 (pi r^2 - 4).
+TEST(ToBrep, ReportsTheAreaOfItsFaces) {
+  const auto b = to_brep({Body{"tube", subtract(cylinder(3, 10), box(2, 2, 30)), std::nullopt, ""}},
+                         BrepOptions{});
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_TRUE(b[0].exact);
+  EXPECT_NEAR(b[0].area, 2 * kPi * 3 * 10 + 8 * 10 + 2 * (kPi * 9 - 4), 1e-6 * b[0].area);
+}
+
 TEST(ToBrep, MeshedBoxMergesCoplanarTriangles) {
   BrepOptions o;
   o.mode = BrepMode::Mesh;

@@ -452,9 +452,11 @@ def _with_progress(function, label, *args, **kwargs):
 
 
 def body_solids(bodies, resolution, face_budget, mode="Auto", label="frep", tolerance=0.0):
-    """One list of Part solids per body: the exact or mesh-based BRep from libfrep when the
-    module has it (mesh-based parts within ``tolerance`` mm of the true surface, 0 for libfrep's
-    default, with ``resolution`` as the largest cell), else a mesh solid within the face budget.
+    """One (solids, volume mm^3, area mm^2) per body: the exact or mesh-based BRep from libfrep
+    when the module has it (mesh-based parts within ``tolerance`` mm of the true surface, 0 for
+    libfrep's default, with ``resolution`` as the largest cell), else a mesh solid within the
+    face budget. libfrep measures its BReps itself, adaptively: FreeCAD's fixed rule would take
+    seconds more on a thread's swept faces.
     Shows FreeCAD's progress bar (``label``) when the module reports progress; Esc stops it
     (cancelled_error())."""
     if hasattr(frep, "to_brep"):
@@ -466,7 +468,7 @@ def body_solids(bodies, resolution, face_budget, mode="Auto", label="frep", tole
             shape.importBrepFromString(b["brep"], False)
             if not shape.Solids:
                 raise RuntimeError("body %s: the BRep has no solid" % b["name"])
-            out.append(list(shape.Solids))
+            out.append((list(shape.Solids), b["volume"], b["area"]))
         return out
     # Sewing in OCCT costs about 0.5 ms a face: keep this fallback's budget small. The face
     # budget is met by meshing coarser (triangles go as 1/cell^2), which keeps the mesher's
@@ -484,7 +486,8 @@ def body_solids(bodies, resolution, face_budget, mode="Auto", label="frep", tole
                 v, t = frep.mesh(b.shape, resolution=cell)
             except ValueError:  # too coarse to see a thin part: keep the finer mesh
                 break
-        out.append(_solids_from_mesh(v, t))
+        solids = _solids_from_mesh(v, t)
+        out.append((solids, sum(s.Volume for s in solids), sum(s.Area for s in solids)))
     return out
 
 
@@ -602,26 +605,25 @@ class FeatureBase:
         except Exception as e:
             self._failed(obj, e)
             return
-        solids = [s for group in per_body for s in group]
+        solids = [s for group, _, _ in per_body for s in group]
         shape = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
         obj.Shape = shape
         mass = 0.0
         volume = 0.0
         density = 0.0
-        for b, group in zip(bodies, per_body):
-            v = sum(s.Volume for s in group)
+        for b, (_, v, _) in zip(bodies, per_body):
             volume += v
             if b.material is not None:
                 mass += v * 1e-9 * b.material.density
                 density = density or b.material.density
         # Internal units: mm^3, mm^2, kg, kg/mm^3.
         obj.Volume = volume
-        obj.Area = sum(s.Area for s in solids)
+        obj.Area = sum(a for _, _, a in per_body)
         obj.Mass = mass
         obj.Density = density * 1e-9
         obj.Error = ""
         self._colors = [(b.material.color if b.material else None, sum(len(s.Faces) for s in g))
-                        for b, g in zip(bodies, per_body)]
+                        for b, (g, _, _) in zip(bodies, per_body)]
 
     def _failed(self, obj, error):
         """A rebuild that failed: the last good shape stays, Error holds the message in

@@ -80,6 +80,7 @@ struct BrepBody {
   /// the triangles' centroids and edge midpoints as |F| / |∇F|; 0 when exact.
   double mesh_error = 0;
   double volume = 0;  ///< mm³, of the BRep (BRepGProp)
+  double area = 0;    ///< mm², of the BRep's faces (BRepGProp)
   Box3 bbox;          ///< mm, of the BRep (BRepBndLib, without the enlarging tolerance)
   std::optional<std::array<double, 3>> color;  ///< RGB in [0, 1], from the body's material
 };

@@ -306,6 +306,7 @@ void measure(Lowered& l) {
   BrepBody& info = l.info;
   const GProp_GProps props = volume_properties(s, 1e-6);
   info.volume = props.Mass();
+  info.area = surface_area(s, 1e-6);
   const gp_Pnt c = props.CentreOfMass();
   l.centroid = Vec3(c.X(), c.Y(), c.Z());
   Bnd_Box rough;
@@ -602,7 +603,7 @@ void write_file(const std::filesystem::path& file, const std::vector<Lowered>& l
     // read: volume, surface area and centroid of each part.
     // (The volume and centroid are measure()'s, moved into the part's frame.)
     XCAFDoc_Volume::Set(part, l.info.volume);
-    XCAFDoc_Area::Set(part, surface_area(local, 1e-6));
+    XCAFDoc_Area::Set(part, l.info.area);  // a placement keeps the area
     XCAFDoc_Centroid::Set(
         part, gp_Pnt(l.centroid.x(), l.centroid.y(), l.centroid.z()).Transformed(place.Inverted()));
     if (ap242 && bodies[i].material) {
