@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <string>
@@ -12,6 +13,7 @@
 
 #include "frep/field.hpp"
 #include "frep/model.hpp"
+#include "frep/parts/part.hpp"
 #include "util/field_checks.hpp"
 #include "util/shapes.hpp"
 
@@ -103,6 +105,38 @@ TEST(LocalGradientEvaluator, DoesNotEvaluateAFarBody) {
   EXPECT_EQ(counting->points.load(), 0);
   for (const Vec3& p : pts) full.eval(p);
   EXPECT_EQ(counting->points.load(), 2000);
+}
+
+// Cells of 5 um at random points of a bearing's box, each point in a new cell: the cache fills,
+// starts again, and the values stay the full tape's before and after (a point asked twice: the
+// second from its cell's cached tape, freed when the cache starts again).
+TEST(LocalGradientEvaluator, KeepsTheFullTapesValuesWhenItsCacheStartsAgain) {
+  const auto* part = parts::find_part("ball_bearing");
+  ASSERT_NE(part, nullptr);
+  std::vector<model::Shape> bodies;
+  for (const auto& b : parts::build(*part, {})) bodies.push_back(b.shape);
+  const model::Shape bearing = model::unite(bodies);
+  const auto tape = field::compile(bearing);
+  field::GradientEvaluator full(tape);
+  field::LocalGradientEvaluator local(tape, 0.005);
+  Random rng(test::kSeed + 47);
+  const Box3 box = field::bounds(bearing);
+  std::size_t peak = 0;
+  int bad = 0, after = 0;
+  for (int i = 0; i < 400000 && bad < 3 && after < 2000; ++i) {
+    const Vec3 p = rng.point(box);
+    const double want = full.eval(p).value;
+    for (int k = 0; k < 2; ++k) {
+      const double got = local.eval(p).value;
+      if (!(got == want)) {
+        ++bad;
+        ADD_FAILURE() << "at " << str(p) << ": full " << want << ", local " << got;
+      }
+    }
+    if (after > 0 || local.cached_instructions() < peak) ++after;
+    peak = std::max(peak, local.cached_instructions());
+  }
+  EXPECT_GT(after, 0) << "the cache never started again (peak " << peak << ")";
 }
 
 TEST(LocalGradientEvaluator, RejectsABadCell) {

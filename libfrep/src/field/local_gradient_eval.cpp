@@ -9,13 +9,13 @@
 namespace frep::field {
 namespace {
 
-// Cells kept before the cache starts again: a mesh's samples pass through each cell in a few
-// runs, and a tape of a few hundred instructions per cell stays well under 100 MB.
-constexpr std::size_t kMaxCells = 1 << 16;
+// Instructions of the cached tapes before the cache starts again (about 50 MB a thread): a
+// mesh's samples pass through each cell in a few runs.
+constexpr std::size_t kMaxInstructions = std::size_t(1) << 21;
 // Cell coordinates beyond this many cells from the origin are not cached (the key packs 21 bits
 // per axis).
 constexpr double kMaxIndex = double(1 << 20);
-// A specialised tape must drop at least this share of the instructions to be kept.
+// A specialised tape is kept when at most this share of the instructions stays.
 constexpr double kKeepRatio = 0.9;
 
 // Whether a box's bounds can rewrite the tape beyond folding: only a choice (min, max, abs) or a
@@ -62,10 +62,19 @@ const Tape& LocalGradientEvaluator::tape_for(const Vec3& p) {
   if (last_ && key == last_key_) return *last_;
   auto it = cells_.find(key);
   if (it == cells_.end()) {
-    if (cells_.size() >= kMaxCells) cells_.clear();
+    if (cached_ > kMaxInstructions) {
+      last_ = nullptr;  // it points into the cache
+      cells_.clear();
+      cached_ = 0;
+    }
     auto t = std::make_unique<Tape>();
-    interval_.eval(Box3{c * cell_, (c + Vec3::Ones()) * cell_});
+    // Widened by a few ulps: p / cell and the box's corners are rounded apart, so p may lie a
+    // rounding outside [c, c + 1] * cell.
+    const Vec3 lo = c * cell_, hi = (c + Vec3::Ones()) * cell_;
+    const Vec3 pad = 1e-12 * (lo.cwiseAbs().cwiseMax(hi.cwiseAbs()) + Vec3::Constant(cell_));
+    interval_.eval(Box3{lo - pad, hi + pad});
     if (!interval_.specialize(*t, kKeepRatio)) t.reset();
+    cached_ += t ? t->size() : 1;
     it = cells_.emplace(key, std::move(t)).first;
   }
   last_key_ = key;

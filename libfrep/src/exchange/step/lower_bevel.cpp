@@ -243,8 +243,9 @@ class Bevel {
       if (!(bore < k * heel_root * (1 - 1e-9))) failed("bore of a bevel gear");
       faces.push_back(BRepPrimAPI_MakeCylinder(bore, toe_z).Face());
     }
-    // Not checked here: there is no other construction to try, and the writer checks it.
-    TopoDS_Shape sewn = sewn_solid(faces, 1e-5, false);
+    // A plain bevel is not checked here: there is no other construction to try, and the writer
+    // checks it. A bored one is: a failure falls back to the boolean cut of the bore.
+    TopoDS_Shape sewn = sewn_solid(faces, 1e-5, bore > 0);
     if (sewn.IsNull()) failed("sewing of a bevel gear");
     return sewn;
   }

@@ -213,6 +213,19 @@ TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance,
 
 namespace {
 
+// A construction that avoids a boolean (a throated gear, a bored bevel), or a null shape when it
+// does not apply or fails in OCCT: the caller then makes the boolean, as before it existed.
+TopoDS_Shape without_boolean(TopoDS_Shape (*construct)(const model::Shape&),
+                             const model::Shape& s) {
+  try {
+    return construct(s);
+  } catch (const Error& e) {
+    if (e.code() == ErrorCode::Cancelled) throw;
+  } catch (const Standard_Failure&) {
+  }
+  return {};
+}
+
 TopoDS_Shape half_space(const Vec3& normal, double d, const Box3& world) {
   const double len = normal.norm();
   const Vec3 n = normal / len;
@@ -325,9 +338,10 @@ class Lowerer {
       case NodeKind::RDifference:
         if (const TopoDS_Shape p = lower_prism_boolean(s); !p.IsNull()) return p;
         if (subs_.empty())
-          if (const TopoDS_Shape p = lower_throated_gear(s); !p.IsNull()) return p;
+          if (const TopoDS_Shape p = without_boolean(lower_throated_gear, s); !p.IsNull()) return p;
         if (subs_.empty())
-          if (const TopoDS_Shape p = lower_bored_bevel_gear(s); !p.IsNull()) return p;
+          if (const TopoDS_Shape p = without_boolean(lower_bored_bevel_gear, s); !p.IsNull())
+            return p;
         return sharp_boolean(s, world);
       case NodeKind::Translate:
       case NodeKind::Rotate:

@@ -44,14 +44,16 @@ TopoDS_Shape lower_prism_boolean(const model::Shape& s);
 /// bore), torus) or the same without the bore), built without a boolean of the whole gear: one
 /// tooth cut by the torus, its faces and the root face between teeth turned round to every tooth,
 /// sewn to the end faces (cut in their plane) and the bore (lower_gear.cpp). A null shape for
-/// anything else, and when the pieces do not sew into one valid solid.
+/// anything else, and when the pieces do not sew into one valid solid; throws Error(Evaluation)
+/// when OCCT fails on a piece.
 TopoDS_Shape lower_throated_gear(const model::Shape& s);
 /// A BevelGear node as a solid sewn from its cones' faces (lower_bevel.cpp). Throws
 /// Error(Unsupported) where bevel_gear_lowers() is false.
 TopoDS_Shape lower_bevel_gear(const model::Shape& gear);
 /// A BevelGear node less a bore (a cylinder about its axis, moved along it, through both of
 /// its flat discs) as one sewn solid, the bore's holes in the discs and its cylinder among the
-/// faces: no boolean (lower_bevel.cpp). A null shape for anything else.
+/// faces: no boolean (lower_bevel.cpp). A null shape for anything else and when the sewn solid
+/// is not valid; throws Error(Evaluation) when OCCT fails on a piece.
 TopoDS_Shape lower_bored_bevel_gear(const model::Shape& s);
 
 /// A cylinder about the z axis (radius `rc`, from z = `za` to `zb`) united with a helical sweep

@@ -230,27 +230,20 @@ bool all_planar(const TopoDS_Shape& s) {
   return true;
 }
 
-// Volume properties: adaptive within `eps` (the fixed rule is off by 1e-3 on B-spline faces),
-// or the fixed rule where it is exact.
-GProp_GProps volume_properties(const TopoDS_Shape& s, double eps) {
+// Volume (`volume`) or surface properties: adaptive within `eps` (the fixed rule is off by up to
+// 0.4 % on B-spline faces), or the fixed rule where it is exact.
+GProp_GProps properties(const TopoDS_Shape& s, double eps, bool volume) {
   GProp_GProps props;
-  if (all_planar(s)) {
+  const bool fixed = all_planar(s);
+  if (volume && fixed)
     BRepGProp::VolumeProperties(s, props);
-  } else {
+  else if (volume)
     BRepGProp::VolumeProperties(s, props, eps);
-  }
-  return props;
-}
-
-// Surface area: adaptive within `eps`, or the fixed rule where it is exact.
-double surface_area(const TopoDS_Shape& s, double eps) {
-  GProp_GProps props;
-  if (all_planar(s)) {
+  else if (fixed)
     BRepGProp::SurfaceProperties(s, props);
-  } else {
+  else
     BRepGProp::SurfaceProperties(s, props, eps);
-  }
-  return props.Mass();
+  return props;
 }
 
 // The optimal box, widened to a triangulation's (within 1e-3 of the size): the optimal box
@@ -299,14 +292,15 @@ Box3 fine_box(const TopoDS_Shape& s, double size) {
   return out;
 }
 
-// Volume by adaptive integration (the fixed Gauss rule is off by 1e-3 on B-spline faces) and
-// the fine box; the triangulation is dropped again so that the BREP text stays geometry only.
+// Volume by adaptive integration (the fixed Gauss rule is off by up to 0.4 % on B-spline faces: the
+// quadrics sample) and the fine box; the triangulation is dropped again so that the BREP text stays
+// geometry only.
 void measure(Lowered& l) {
   const TopoDS_Shape& s = l.shape;
   BrepBody& info = l.info;
-  const GProp_GProps props = volume_properties(s, 1e-6);
+  const GProp_GProps props = properties(s, 1e-6, true);
   info.volume = props.Mass();
-  info.area = surface_area(s, 1e-6);
+  info.area = properties(s, 1e-6, false).Mass();
   const gp_Pnt c = props.CentreOfMass();
   l.centroid = Vec3(c.X(), c.Y(), c.Z());
   Bnd_Box rough;
@@ -531,7 +525,7 @@ std::vector<std::pair<std::size_t, std::string>> verify_step(const std::filesyst
       what = "not found by its name";
     } else {
       const TopoDS_Shape& s = it->second;
-      const GProp_GProps props = volume_properties(s, 1e-5);  // ample for a check to 5e-3
+      const GProp_GProps props = properties(s, 1e-5, true);  // ample for a check to 5e-3
       std::size_t closed = 0;
       for (TopExp_Explorer e(s, TopAbs_SOLID); e.More(); e.Next()) {
         TopExp_Explorer shell(e.Current(), TopAbs_SHELL);
