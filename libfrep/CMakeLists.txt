@@ -139,6 +139,7 @@ if(FREP_BUILD_STEP)
     src/exchange/step/mesh_solid.cpp
     src/exchange/step/step_reader.cpp
     src/exchange/step/step_writer.cpp
+    src/exchange/step/mesh_bodies.cpp
   )
   target_link_libraries(frep_step PUBLIC frep_exchange frep_mesh frep_field)
   target_include_directories(frep_step SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})

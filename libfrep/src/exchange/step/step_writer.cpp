@@ -50,15 +50,10 @@
 
 #include "frep/error.hpp"
 #include "frep/field/bounds.hpp"
-#include "frep/field/gradient_eval.hpp"
-#include "frep/field/tape.hpp"
-#include "frep/mesh/decimate.hpp"
-#include "frep/mesh/mass_properties.hpp"
-#include "frep/mesh/mesher.hpp"
-#include "frep/mesh/tolerance.hpp"
 #include "frep/model/booleans.hpp"
 #include "frep/model/primitives.hpp"
 #include "frep/model/transforms.hpp"
+#include "mesh_bodies.hpp"
 #include "occt.hpp"
 #include "plan.hpp"
 
@@ -73,147 +68,14 @@ std::string occt_message(const Standard_Failure& e) {
 }
 
 std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
+  return step::four_digits(v);
 }
-
-// One meshed subtree on its way to a solid.
-struct MeshJob {
-  std::size_t body = 0;
-  MeshPart part{model::sphere(1), Box3::empty()};
-  mesh::TriMesh mesh;
-  std::size_t triangles = 0;  // from the mesher
-  double max_error = 0;       // decimation bound used, mm
-  double surface_error = 0;   // measured, mm
-  std::string reason;
-};
 
 struct Lowered {
   TopoDS_Shape shape;
   BrepBody info;
   Vec3 centroid = Vec3::Zero();  // of the solid, mm (with info.volume: measure())
 };
-
-// Decimates job `j`'s mesh (of `s`) within j.max_error of its vertices, and to at most
-// `target` triangles (0: no target), measuring its distance from the field.
-void decimate_on_field(MeshJob& j, const model::Shape& s, std::size_t target) {
-  auto grad = std::make_shared<field::GradientEvaluator>(field::compile(s));
-  mesh::DecimateOptions d;
-  d.max_error = j.max_error;
-  d.target_triangles = target;
-  d.surface_distance = [grad](const Vec3& p) {
-    const auto vg = grad->eval(p);
-    const double g = vg.gradient.norm();
-    return g > 0 ? std::abs(vg.value) / g : 0.0;
-  };
-  const mesh::DecimateStats st = mesh::decimate(j.mesh, d);
-  j.surface_error = std::max(st.max_surface_error, 0.0);
-}
-
-// Without a tolerance: a uniform mesh decimated within mesh_error of its own vertices. Cells of
-// mesh_resolution, or 1/40 of the side checked against 1/80: kept when both have as many shells
-// and volumes within 0.6 % (the error falls with the square of the cell); else the 1/80 mesh, or,
-// when their numbers of shells differ (a thin blade that a coarse mesh breaks into pieces), the
-// 1/160 one. mesh_jobs() balances its volume once the face budget is met (the chords' sag, all
-// on one side of a convex face, took 0.6-1 % of a handle's or a gear wheel's volume).
-void decimated_uniform_mesh(MeshJob& j, const model::Shape& s, mesh::MeshOptions mo,
-                            const BrepOptions& o) {
-  const Box3 b = field::bounds(s);
-  // Decimation holds the whole mesh in OpenMesh (connectivity, quadrics, a heap): refused by
-  // the mesher's estimate before any of it is allocated.
-  mo.extra_bytes_per_triangle = mesh::kDecimateBytesPerTriangle;
-  if (o.mesh_resolution > 0) {
-    mo.resolution = o.mesh_resolution;
-    j.mesh = mesh::mesh_shape(s, mo);
-  } else {
-    mo.resolution = b.size().maxCoeff() / 40;
-    mesh::TriMesh coarse = mesh::mesh_shape(s, mo);
-    mo.resolution /= 2;
-    j.mesh = mesh::mesh_shape(s, mo);
-    const std::size_t shells = mesh::connected_pieces(j.mesh);
-    const double v0 = mesh::mass_properties(coarse).volume;
-    const double v1 = mesh::mass_properties(j.mesh).volume;
-    if (mesh::connected_pieces(coarse) == shells && std::abs(v1 - v0) <= 6e-3 * std::abs(v1)) {
-      j.mesh = std::move(coarse);
-    } else if (mesh::connected_pieces(coarse) != shells) {
-      mo.resolution /= 2;
-      j.mesh = mesh::mesh_shape(s, mo);
-    }
-  }
-  j.triangles = j.mesh.triangles.size();
-  j.max_error = o.mesh_error > 0 ? o.mesh_error : b.size().maxCoeff() / 1000;
-  decimate_on_field(j, s, 0);
-}
-
-// How far the default decimation bound may grow to meet the face budget.
-constexpr double kBudgetErrorGrowth = 16;
-
-std::size_t total_triangles(const std::vector<MeshJob>& jobs) {
-  std::size_t total = 0;
-  for (const MeshJob& j : jobs) total += j.mesh.triangles.size();
-  return total;
-}
-
-void mesh_jobs(std::vector<MeshJob>& jobs, const std::vector<Body>& bodies, const BrepOptions& o) {
-  std::vector<model::Shape> shapes;
-  for (MeshJob& j : jobs) {
-    shapes.push_back(clipped(j.part));
-    const model::Shape& s = shapes.back();
-    mesh::MeshOptions mo;
-    mo.threads = o.threads;
-    mo.cancel = o.cancel;
-    if (o.mesh_tolerance > 0) {
-      mo.resolution = o.mesh_resolution;
-      mesh::ToleranceStats st;
-      j.mesh = mesh::mesh_to_tolerance(s, o.mesh_tolerance, mo, &st);
-      j.triangles = st.uniform_triangles;
-      j.max_error = o.mesh_tolerance;
-      j.surface_error = st.max_deviation;
-    } else {
-      decimated_uniform_mesh(j, s, mo, o);
-    }
-  }
-  std::size_t total = total_triangles(jobs);
-  // The face budget is met by a coarser decimation, never by dropping a body: each decimated
-  // mesh gets its share of the budget, and its bound may grow up to kBudgetErrorGrowth times
-  // the default (a user's mesh_error or tolerance is kept as given).
-  if (total > o.face_budget && o.mesh_tolerance <= 0 && o.mesh_error <= 0) {
-    const std::size_t before = total;
-    for (std::size_t i = 0; i < jobs.size(); ++i) {
-      MeshJob& j = jobs[i];
-      const std::size_t share = std::max<std::size_t>(
-          4, std::size_t(double(o.face_budget) * double(j.mesh.triangles.size()) / double(before)));
-      if (j.mesh.triangles.size() <= share) continue;
-      j.max_error *= kBudgetErrorGrowth;
-      decimate_on_field(j, shapes[i], share);
-    }
-    total = total_triangles(jobs);
-  }
-  for (std::size_t i = 0; i < jobs.size(); ++i)
-    if (o.mesh_tolerance <= 0) {
-      mesh::MeshOptions mo;
-      mo.threads = o.threads;
-      mo.cancel = o.cancel;
-      mesh::balance_volume(shapes[i], jobs[i].mesh, jobs[i].surface_error, mo);
-    }
-  if (total > o.face_budget) {
-    std::string detail;
-    for (const MeshJob& j : jobs) {
-      if (!detail.empty()) detail += "; ";
-      detail += "body '" + bodies[j.body].name + "': " + std::to_string(j.triangles) +
-                " triangles from the mesher, " + std::to_string(j.mesh.triangles.size()) +
-                " after decimation within " + fmt(j.max_error) + " mm";
-    }
-    throw Error(
-        ErrorCode::InvalidParameter, "face_budget",
-        "step: the mesh-based parts need " + std::to_string(total) +
-            " planar faces, over the face budget of " + std::to_string(o.face_budget) + " (" +
-            detail + "); raise it with --face-budget " + std::to_string(total) +
-            (o.mesh_tolerance > 0 ? " or give a larger --tolerance" : " or allow a coarser mesh"));
-  }
-}
 
 std::size_t count(const TopoDS_Shape& s, TopAbs_ShapeEnum type) {
   std::size_t n = 0;
@@ -318,13 +180,13 @@ void measure(Lowered& l) {
 std::size_t mesh_whole_body(Lowered& l, const std::vector<Body>& bodies, std::size_t i,
                             const Box3& world, const BrepOptions& o, std::size_t budget,
                             const std::string& reason) {
-  std::vector<MeshJob> late(1);
+  std::vector<step::MeshJob> late(1);
   late[0].body = i;
   late[0].part = MeshPart{bodies[i].shape, world};
   late[0].reason = reason;
   BrepOptions rest = o;
   rest.face_budget = budget;
-  mesh_jobs(late, bodies, rest);
+  step::mesh_jobs(late, bodies, rest);
   l.shape = step::mesh_to_solid(late[0].mesh, o.merge_coplanar);
   l.info.exact = false;
   l.info.triangles = late[0].mesh.triangles.size();
@@ -355,23 +217,23 @@ std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOpt
     throw_out_of_range("step", "face_budget", 0, ">= 1");
   }
   std::vector<Box3> worlds;
-  std::vector<MeshJob> jobs;
+  std::vector<step::MeshJob> jobs;
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     worlds.push_back(body_world(bodies[i].shape, bodies[i].name, Exporter::Step));
     for (MeshPart& p : step::plan_mesh_parts(bodies[i].shape, bodies[i].name, o.mode, worlds[i])) {
-      MeshJob j;
+      step::MeshJob j;
       j.body = i;
       j.part = p;
       j.reason = o.mode == BrepMode::Mesh ? "mesh mode" : first_non_exact(p.shape).value_or("");
       jobs.push_back(std::move(j));
     }
   }
-  mesh_jobs(jobs, bodies, o);
+  step::mesh_jobs(jobs, bodies, o);
   std::size_t used = 0;  // planar faces from meshes so far, against the face budget
-  for (const MeshJob& j : jobs) used += j.mesh.triangles.size();
+  for (const step::MeshJob& j : jobs) used += j.mesh.triangles.size();
   std::vector<step::Substitutes> subs(bodies.size());
   std::vector<Lowered> out(bodies.size());
-  for (const MeshJob& j : jobs) {
+  for (const step::MeshJob& j : jobs) {
     subs[j.body][j.part.shape.id()] = step::mesh_to_solid(j.mesh, o.merge_coplanar);
     BrepBody& info = out[j.body].info;
     info.triangles += j.mesh.triangles.size();
