@@ -141,6 +141,25 @@ class SurfaceGuardT {
   double limit_;
 };
 
+// One of OpenMesh's yes/no modules (the Hausdorff bound, the normal-flip and aspect-ratio
+// guards), asked only when a collapse is due (allows()) instead of for every priority. Being
+// yes/no, it does not change the order; but the ~50 priorities renewed around each collapse made
+// the Hausdorff test of every vertex removed so far most of a large decimation's time (a 195 k
+// triangle corkscrew: 38 %). Its bookkeeping (the Hausdorff module hands the removed vertices to
+// the nearest new triangle) still runs after each collapse.
+template <class Module>
+class AskedWhenDueT : public Module {
+ public:
+  using Handle = OpenMesh::Decimater::ModHandleT<AskedWhenDueT>;
+  using CollapseInfo = typename Module::CollapseInfo;
+  explicit AskedWhenDueT(typename Module::Mesh& mesh) : Module(mesh) {}
+
+  float collapse_priority(const CollapseInfo&) override { return Module::LEGAL_COLLAPSE; }
+  bool allows(const CollapseInfo& ci) {
+    return Module::collapse_priority(ci) != float(Module::ILLEGAL_COLLAPSE);
+  }
+};
+
 // Greedy decimation as in OpenMesh's DecimaterT (cheapest collapse first, priorities updated
 // around each collapse), except that `recheck` judges a collapse again when it reaches the front
 // of the queue. DecimaterT re-judges only the removed vertex's neighbours after a collapse, so a
@@ -240,17 +259,27 @@ DecimateStats decimate(TriMesh& mesh, const DecimateOptions& o) {
     using Decimater = LazyDecimaterT<OpenTriMesh>;
     FoldGuardT<OpenTriMesh> guard(om);
     const SurfaceGuardT<OpenTriMesh> surface(om, o.surface_distance, o.max_error);
-    // The cheaper surface test first: most refusals in curved regions are its.
+    // The cheaper surface or Hausdorff test first: most refusals in curved regions are theirs.
     // Bounded by the surface, a collapse may not make a vertex of more than kMaxValence
     // triangles: on flat faces the fans would grow to slivers, and the fold guard's cost grows
     // with the square of the valence.
     const auto valence_ok = [&](const Decimater::CollapseInfo& ci) {
       return !bounded || om.valence(ci.v0) + om.valence(ci.v1) <= kMaxValence + 4;
     };
+    using Hausdorff = AskedWhenDueT<OpenMesh::Decimater::ModHausdorffT<OpenTriMesh>>;
+    using NormalFlipping = AskedWhenDueT<OpenMesh::Decimater::ModNormalFlippingT<OpenTriMesh>>;
+    using AspectRatio = AskedWhenDueT<OpenMesh::Decimater::ModAspectRatioT<OpenTriMesh>>;
+    // The modules, once added below.
+    Hausdorff* hausdorff_bound = nullptr;
+    NormalFlipping* flip_guard = nullptr;
+    AspectRatio* aspect_guard = nullptr;
     Decimater dec(
         om,
         [&](const Decimater::CollapseInfo& ci) {
-          return valence_ok(ci) && (!bounded || surface.allows(ci)) && guard.allows(ci);
+          return valence_ok(ci) && flip_guard->allows(ci) &&
+                 (!aspect_guard || aspect_guard->allows(ci)) &&
+                 (bounded ? surface.allows(ci) : hausdorff_bound->allows(ci)) &&
+                 guard.allows(ci);
         },
         o.cancel);
     // Quadrics order the collapses (cheapest first) and choose nothing else: the bound in mm
@@ -261,18 +290,21 @@ DecimateStats decimate(TriMesh& mesh, const DecimateOptions& o) {
     // Bounded by the surface, the removed vertex is checked against the new triangles at once
     // (SurfaceGuardT): the Hausdorff module's bookkeeping of every removed vertex costs more
     // than the rest of the decimation.
-    OpenMesh::Decimater::ModHausdorffT<OpenTriMesh>::Handle hausdorff;
+    Hausdorff::Handle hausdorff;
     if (!bounded) {
       dec.add(hausdorff);
-      dec.module(hausdorff).set_tolerance(o.max_error);
+      hausdorff_bound = &dec.module(hausdorff);
+      hausdorff_bound->set_tolerance(o.max_error);
     }
-    OpenMesh::Decimater::ModNormalFlippingT<OpenTriMesh>::Handle flipping;
+    NormalFlipping::Handle flipping;
     dec.add(flipping);
-    dec.module(flipping).set_max_normal_deviation(o.max_normal_deviation_deg);
-    OpenMesh::Decimater::ModAspectRatioT<OpenTriMesh>::Handle aspect;
+    flip_guard = &dec.module(flipping);
+    flip_guard->set_max_normal_deviation(o.max_normal_deviation_deg);
+    AspectRatio::Handle aspect;
     if (o.max_aspect_ratio > 0) {
       dec.add(aspect);
-      dec.module(aspect).set_aspect_ratio(float(o.max_aspect_ratio));
+      aspect_guard = &dec.module(aspect);
+      aspect_guard->set_aspect_ratio(float(o.max_aspect_ratio));
     }
     if (!dec.initialize()) {
       throw Error(ErrorCode::Unsupported, "decimate", "decimate: the decimater did not start");
