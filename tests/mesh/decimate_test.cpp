@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <string>
 
 #include "frep/error.hpp"
@@ -136,6 +137,54 @@ TEST(decimate, corkscrew_stays_free_of_self_intersections) {
   EXPECT_LT(st.triangles_after, st.triangles_before / 2);
   EXPECT_LE(st.max_error, o.max_error);
   EXPECT_TRUE(test::is_valid_solid(m));
+}
+
+// A large mesh bounded by the surface is decimated in slabs at once, their seams last: on one
+// thread or three the same mesh, valid, within the bound of the true surface (a torus in a
+// seeded random pose, its distance computed here), and about as coarse as the whole mesh
+// decimated in one piece (the seams leave no band of small triangles).
+TEST(decimate, slabs_on_any_thread_count_give_one_valid_mesh_within_the_bound) {
+  std::mt19937 rng(20261221);
+  std::uniform_real_distribution<double> unit(-1, 1), angle(0, 180);
+  for (int trial = 0; trial < 2; ++trial) {
+    const double R = 10, r = 3, max_error = 0.02;
+    const Vec3 axis = Vec3(unit(rng), unit(rng), unit(rng)).normalized();
+    const double degrees = angle(rng);
+    const Eigen::Matrix3d into_torus =
+        Eigen::AngleAxisd(-degrees * pi / 180, axis).toRotationMatrix();
+    const auto distance = [&](const Vec3& p) {
+      const Vec3 q = into_torus * p;
+      return std::abs(std::hypot(std::hypot(q.x(), q.y()) - R, q.z()) - r);
+    };
+    const TriMesh input = mesh_shape(model::rotate(model::torus(R, r), axis, degrees), at(0.3));
+    ASSERT_GE(input.triangles.size(), 40000u) << "too small to be cut into slabs";
+    const auto decimated = [&](int threads, bool slabs) {
+      TriMesh m = input;
+      SCOPED_TRACE(slabs ? "in slabs" : "whole");
+      DecimateOptions o;
+      o.max_error = max_error;
+      o.surface_distance = distance;
+      o.bound_surface_distance = true;
+      o.threads = threads;
+      if (slabs) o.surface_distance_per_worker = [&] { return distance; };
+      EXPECT_EQ(decimate(m, o).slabs > 1, slabs);
+      return m;
+    };
+    const TriMesh one = decimated(1, true), three = decimated(3, true), whole = decimated(1, false);
+    EXPECT_EQ(one.vertices, three.vertices) << "trial " << trial;
+    EXPECT_EQ(one.triangles, three.triangles) << "trial " << trial;
+    EXPECT_TRUE(test::is_valid_solid(one)) << "trial " << trial;
+    EXPECT_LT(one.triangles.size(), input.triangles.size() / 5);
+    EXPECT_LE(double(one.triangles.size()), 1.1 * double(whole.triangles.size()))
+        << "trial " << trial << ": whole " << whole.triangles.size();
+    // Vertices and edge midpoints are among the points each collapse is checked at.
+    double worst = 0;
+    for (const Vec3& v : one.vertices) worst = std::max(worst, distance(v));
+    for (const Triangle& t : one.triangles)
+      for (int c = 0; c < 3; ++c)
+        worst = std::max(worst, distance((one.vertices[t[c]] + one.vertices[t[(c + 1) % 3]]) / 2));
+    EXPECT_LE(worst, max_error) << "trial " << trial;
+  }
 }
 
 TEST(decimate, bad_options_throw) {

@@ -10,14 +10,17 @@
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <functional>
-#include <queue>
+#include <thread>
 #include <vector>
 
 #include "frep/error.hpp"
 #include "openmesh_bridge.hpp"
+#include "parallel_for.hpp"
 #include "triangle_grid.hpp"
 #include "triangle_intersection.hpp"
 #include "triangle_samples.hpp"
@@ -57,6 +60,8 @@ class FoldGuardT {
         c.points[k] = Vec3(p[0], p[1], p[2]);
         ++k;
       }
+      c.lo = c.points[0].cwiseMin(c.points[1]).cwiseMin(c.points[2]);
+      c.hi = c.points[0].cwiseMax(c.points[1]).cwiseMax(c.points[2]);
       return c;
     };
     // v0's triangles (but fl and fr) change: v0 -> v1. Each is tested against the others and
@@ -94,8 +99,14 @@ class FoldGuardT {
     typename Mesh::FaceHandle face;
     Triangle index;
     detail::TrianglePoints points;
+    Vec3 lo, hi;  // bounding box
   };
+  // Triangles whose boxes are apart cannot meet: most pairs of a changed triangle with one at
+  // another's corner, and the comparison is exact. (Every changed triangle also meets its
+  // neighbours across its edges, whose boxes touch it, so the exact test still sees each one
+  // and refuses a degenerate one.)
   static bool crossing(const Corners& a, const Corners& b) {
+    if ((a.hi.array() < b.lo.array()).any() || (b.hi.array() < a.lo.array()).any()) return false;
     return detail::triangles_intersect(a.index, a.points, b.index, b.points);
   }
   const MeshT& mesh_;
@@ -112,33 +123,42 @@ class SurfaceGuardT {
   SurfaceGuardT(const MeshT& mesh, const std::function<double(const Vec3&)>& distance, double limit)
       : mesh_(mesh), distance_(distance), limit_(limit) {}
 
-  bool allows(const CollapseInfo& ci) const {
+  bool allows(const CollapseInfo& ci) {
     const Vec3 removed(ci.p0[0], ci.p0[1], ci.p0[2]);
+    changed_.clear();
     double nearest = HUGE_VAL;
     for (auto f : mesh_.vf_range(ci.v0)) {
       if (f == ci.fl || f == ci.fr) continue;
-      Vec3 c[3];
+      std::array<Vec3, 3> c;
       int k = 0;
       for (auto v : mesh_.fv_range(f)) {
         const auto& p = mesh_.point(v == ci.v0 ? ci.v1 : v);
         c[k++] = Vec3(p[0], p[1], p[2]);
       }
-      bool near = true;
-      detail::for_each_triangle_sample(
-          c[0], c[1], c[2], [&](const Vec3& q) { near = near && distance_(q) <= limit_; });
-      if (!near) return false;
+      changed_.push_back(c);
       nearest = std::min(nearest,
                          (detail::closest_on_triangle(removed, c[0], c[1], c[2]) - removed).norm());
     }
     // The removed vertex lay on the surface: the new triangles must pass within the limit of
     // it, or a thin feature (a spike, a fin) would be cut off between the samples.
-    return nearest <= limit_;
+    if (nearest > limit_) return false;
+    // The inner samples of every triangle first: where a refused collapse is most often seen.
+    for (const auto which : {detail::TriangleSamples::inner, detail::TriangleSamples::on_edges})
+      for (const auto& c : changed_) {
+        bool near = true;
+        detail::for_each_triangle_sample(
+            c[0], c[1], c[2], [&](const Vec3& q) { near = near && distance_(q) <= limit_; }, 4,
+            which);
+        if (!near) return false;
+      }
+    return true;
   }
 
  private:
   const MeshT& mesh_;
   const std::function<double(const Vec3&)>& distance_;
   double limit_;
+  std::vector<std::array<Vec3, 3>> changed_;  // the changed triangles' corners
 };
 
 // One of OpenMesh's yes/no modules (the Hausdorff bound, the normal-flip and aspect-ratio
@@ -175,21 +195,33 @@ class LazyDecimaterT : public OpenMesh::Decimater::BaseDecimaterT<MeshT> {
       : Base(mesh), mesh_(mesh), recheck_(std::move(recheck)), cancel_(cancel) {}
 
   /// Collapses until no legal collapse is left or at most `max_faces` triangles remain (0: no
-  /// budget); returns the number of collapses.
-  std::size_t decimate(std::size_t max_faces) {
+  /// budget); returns the number of collapses. With `seeds`, only the collapses of those
+  /// vertices are queued at first; the others enter as collapses change their neighbourhood.
+  std::size_t decimate(std::size_t max_faces,
+                       const std::vector<typename MeshT::VertexHandle>* seeds = nullptr) {
     if (!this->is_initialized()) return 0;
     std::size_t faces = mesh_.n_faces(), collapses = 0;
     stamps_.assign(mesh_.n_halfedges(), 0);
-    for (const auto h : mesh_.halfedges()) consider(h);
+    queued_.assign(mesh_.n_halfedges(), false);
+    live_ = 0;
+    if (seeds) {
+      for (const auto v : *seeds)
+        for (const auto h : mesh_.voh_range(v)) consider(h);
+    } else {
+      for (const auto h : mesh_.halfedges()) consider(h);
+    }
     for (std::size_t step = 0; !queue_.empty() && (max_faces == 0 || faces > max_faces); ++step) {
       if (cancel_ && (step & 255) == 0 && cancel_->load(std::memory_order_relaxed)) {
         throw Error(ErrorCode::Cancelled, "decimate", "decimate: cancelled");
       }
-      const Entry e = queue_.top();
-      queue_.pop();
+      std::pop_heap(queue_.begin(), queue_.end(), std::greater<>());
+      const Entry e = queue_.back();
+      queue_.pop_back();
       const typename MeshT::HalfedgeHandle h(e.halfedge);
       // Only a halfedge's latest entry counts (it was judged after the latest change near it).
-      if (e.stamp != stamps_[std::size_t(e.halfedge)]) continue;
+      if (!current(e)) continue;
+      queued_[std::size_t(e.halfedge)] = false;
+      --live_;
       if (mesh_.status(mesh_.edge_handle(h)).deleted()) continue;
       CollapseInfo ci(mesh_, h);
       // Refused now: a later change around it queues it again.
@@ -215,11 +247,25 @@ class LazyDecimaterT : public OpenMesh::Decimater::BaseDecimaterT<MeshT> {
   // Legality (the link condition, OpenMesh's costliest test) is checked when an entry is due,
   // not for each of the ~50 halfedges re-queued around every collapse.
   void consider(typename MeshT::HalfedgeHandle h) {
-    const std::uint32_t stamp = ++stamps_[std::size_t(h.idx())];
-    if (mesh_.status(mesh_.edge_handle(h)).deleted()) return;
-    CollapseInfo ci(mesh_, h);
-    const float p = this->collapse_priority(ci);
-    if (p >= 0) queue_.push({p, h.idx(), stamp});
+    const std::size_t i = std::size_t(h.idx());
+    const std::uint32_t stamp = ++stamps_[i];
+    float p = -1;
+    if (!mesh_.status(mesh_.edge_handle(h)).deleted()) {
+      CollapseInfo ci(mesh_, h);
+      p = this->collapse_priority(ci);
+    }
+    live_ += std::ptrdiff_t(p >= 0) - std::ptrdiff_t(queued_[i]);
+    queued_[i] = p >= 0;
+    if (p < 0) return;
+    queue_.push_back({p, h.idx(), stamp});
+    std::push_heap(queue_.begin(), queue_.end(), std::greater<>());
+    // Each renewal leaves the halfedge's former entry behind, stale: ~50 a collapse. They are
+    // dropped at once whenever they outnumber the live ones three to one; popped one by one,
+    // sifting a heap of millions (cache misses) was the decimation's largest own cost.
+    if (queue_.size() > 4 * std::size_t(live_) + 1024) {
+      std::erase_if(queue_, [&](const Entry& x) { return !current(x); });
+      std::make_heap(queue_.begin(), queue_.end(), std::greater<>());
+    }
   }
   struct Entry {
     float priority;
@@ -227,8 +273,11 @@ class LazyDecimaterT : public OpenMesh::Decimater::BaseDecimaterT<MeshT> {
     std::uint32_t stamp;
     bool operator>(const Entry& o) const { return priority > o.priority; }
   };
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
+  bool current(const Entry& e) const { return e.stamp == stamps_[std::size_t(e.halfedge)]; }
+  std::vector<Entry> queue_;           // a min-heap on priority
   std::vector<std::uint32_t> stamps_;  // per halfedge: the stamp of its latest entry
+  std::vector<bool> queued_;           // per halfedge: its latest entry is in the queue
+  std::ptrdiff_t live_ = 0;            // entries that are some halfedge's latest
   MeshT& mesh_;
   std::function<bool(const CollapseInfo&)> recheck_;
   const std::atomic<bool>* cancel_;
@@ -237,28 +286,19 @@ class LazyDecimaterT : public OpenMesh::Decimater::BaseDecimaterT<MeshT> {
 
 }  // namespace
 
-DecimateStats decimate(TriMesh& mesh, const DecimateOptions& o) {
-  require(std::isfinite(o.max_error) && o.max_error > 0, "decimate", "max_error", o.max_error,
-          "max_error > 0 mm");
-  require(std::isfinite(o.max_normal_deviation_deg) && o.max_normal_deviation_deg > 0 &&
-              o.max_normal_deviation_deg < 180,
-          "decimate", "max_normal_deviation_deg", o.max_normal_deviation_deg,
-          "0 < max_normal_deviation_deg < 180");
-  require(o.max_aspect_ratio == 0 || (std::isfinite(o.max_aspect_ratio) && o.max_aspect_ratio >= 1),
-          "decimate", "max_aspect_ratio", o.max_aspect_ratio, "0 (off) or >= 1");
+namespace {
 
-  DecimateStats st;
-  st.triangles_before = mesh.triangles.size();
-  st.vertices_before = mesh.vertices.size();
-  const std::vector<Vec3> before = mesh.vertices;
-
-  const bool bounded = o.bound_surface_distance && bool(o.surface_distance);
-  OpenTriMesh om = detail::to_openmesh(mesh, "decimate");
+// The collapses of decimate() on `om`, with `distance` as the surface distance; with `seeds`,
+// only those vertices' collapses are queued at first.
+void collapse(OpenTriMesh& om, const DecimateOptions& o,
+              const std::function<double(const Vec3&)>& distance,
+              const std::vector<OpenTriMesh::VertexHandle>* seeds = nullptr) {
+  const bool bounded = o.bound_surface_distance && bool(distance);
   om.update_face_normals();
   {
     using Decimater = LazyDecimaterT<OpenTriMesh>;
     FoldGuardT<OpenTriMesh> guard(om);
-    const SurfaceGuardT<OpenTriMesh> surface(om, o.surface_distance, o.max_error);
+    SurfaceGuardT<OpenTriMesh> surface(om, distance, o.max_error);
     // The cheaper surface or Hausdorff test first: most refusals in curved regions are theirs.
     // Bounded by the surface, a collapse may not make a vertex of more than kMaxValence
     // triangles: on flat faces the fans would grow to slivers, and the fold guard's cost grows
@@ -278,8 +318,7 @@ DecimateStats decimate(TriMesh& mesh, const DecimateOptions& o) {
         [&](const Decimater::CollapseInfo& ci) {
           return valence_ok(ci) && flip_guard->allows(ci) &&
                  (!aspect_guard || aspect_guard->allows(ci)) &&
-                 (bounded ? surface.allows(ci) : hausdorff_bound->allows(ci)) &&
-                 guard.allows(ci);
+                 (bounded ? surface.allows(ci) : hausdorff_bound->allows(ci)) && guard.allows(ci);
         },
         o.cancel);
     // Quadrics order the collapses (cheapest first) and choose nothing else: the bound in mm
@@ -309,10 +348,175 @@ DecimateStats decimate(TriMesh& mesh, const DecimateOptions& o) {
     if (!dec.initialize()) {
       throw Error(ErrorCode::Unsupported, "decimate", "decimate: the decimater did not start");
     }
-    dec.decimate(o.target_triangles);
+    dec.decimate(o.target_triangles, seeds);
   }
+}
+
+// Meshes of at least twice this many triangles are decimated in slabs of about this many.
+constexpr std::size_t kSlabTriangles = 20000;
+constexpr std::size_t kMaxSlabs = 8;
+
+// A piece of the mesh to decimate, its vertices numbered anew.
+struct Slab {
+  TriMesh mesh;
+  std::vector<std::uint32_t> input_index;  // of each vertex
+};
+
+// Cuts `m` across its longest side into slabs of about kSlabTriangles triangles (by their
+// centroids). `band` marks the vertices a slab shares with another and their neighbours: they
+// stay where they are in the slabs, so that a collapse inside a slab meets only triangles of it
+// (its guards see what they would see in the whole mesh: a collapse changes the removed vertex's
+// triangles and is checked against those at their corners). The number of slabs follows the mesh,
+// not the threads, so the result is the same on any machine.
+std::vector<Slab> cut_into_slabs(const TriMesh& m, std::vector<bool>& band) {
+  const std::size_t count =
+      std::clamp<std::size_t>(m.triangles.size() / kSlabTriangles, 1, kMaxSlabs);
+  const Box3 box = bounding_box(m);
+  int axis = 0;
+  box.size().maxCoeff(&axis);
+  std::vector<double> centre(m.triangles.size());
+  for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+    const Triangle& t = m.triangles[i];
+    centre[i] = m.vertices[t[0]][axis] + m.vertices[t[1]][axis] + m.vertices[t[2]][axis];
+  }
+  std::vector<double> sorted = centre, cuts;
+  for (std::size_t k = 1; k < count; ++k) {
+    const auto at = sorted.begin() + std::ptrdiff_t(k * sorted.size() / count);
+    std::nth_element(sorted.begin(), at, sorted.end());
+    cuts.push_back(*at);
+  }
+  std::sort(cuts.begin(), cuts.end());
+  std::vector<std::uint8_t> slab_of(m.triangles.size());
+  for (std::size_t i = 0; i < m.triangles.size(); ++i)
+    slab_of[i] = std::uint8_t(std::upper_bound(cuts.begin(), cuts.end(), centre[i]) - cuts.begin());
+  // A vertex in two slabs' triangles is on a seam; every corner of a triangle at a seam vertex
+  // is in the band.
+  std::vector<std::int16_t> first_slab(m.vertices.size(), -1);
+  std::vector<bool> seam(m.vertices.size(), false);
+  for (std::size_t i = 0; i < m.triangles.size(); ++i)
+    for (const std::uint32_t v : m.triangles[i]) {
+      if (first_slab[v] < 0) first_slab[v] = slab_of[i];
+      if (first_slab[v] != slab_of[i]) seam[v] = true;
+    }
+  band.assign(m.vertices.size(), false);
+  for (const Triangle& t : m.triangles)
+    if (seam[t[0]] || seam[t[1]] || seam[t[2]]) band[t[0]] = band[t[1]] = band[t[2]] = true;
+  std::vector<Slab> slabs(count);
+  std::vector<std::uint32_t> local(m.vertices.size());
+  std::vector<std::uint32_t> stamp(m.vertices.size(), std::uint32_t(-1));
+  for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+    Slab& s = slabs[slab_of[i]];
+    Triangle t;
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t v = m.triangles[i][c];
+      if (stamp[v] != slab_of[i]) {
+        stamp[v] = slab_of[i];
+        local[v] = std::uint32_t(s.mesh.vertices.size());
+        s.mesh.vertices.push_back(m.vertices[v]);
+        s.input_index.push_back(v);
+      }
+      t[c] = local[v];
+    }
+    s.mesh.triangles.push_back(t);
+  }
+  return slabs;
+}
+
+// decimate() of a large mesh bounded by the surface, without a budget: its slabs at once on
+// up to options.threads threads, each with its own surface distance, the vertices of their seams
+// fixed, then the seams on one thread; returns the number of slabs. 0 (the mesh untouched) when
+// the mesh is too small or a slab does not make an OpenMesh mesh (a seam vertex whose triangles
+// in one slab are two fans): decimated whole then.
+std::size_t decimate_in_slabs(TriMesh& mesh, const DecimateOptions& o) {
+  if (mesh.triangles.size() < 2 * kSlabTriangles) return 0;
+  std::vector<bool> band;
+  std::vector<Slab> slabs = cut_into_slabs(mesh, band);
+  std::vector<OpenTriMesh> pieces;
+  OpenMesh::VPropHandleT<std::uint32_t> input_index;
+  try {
+    for (const Slab& s : slabs) {
+      pieces.push_back(detail::to_openmesh(s.mesh, "decimate"));
+      OpenTriMesh& om = pieces.back();
+      om.add_property(input_index);
+      for (std::size_t i = 0; i < s.input_index.size(); ++i) {
+        const auto v = om.vertex_handle(int(i));
+        om.property(input_index, v) = s.input_index[i];
+        om.status(v).set_locked(band[s.input_index[i]]);
+      }
+    }
+  } catch (const Error&) {
+    return 0;
+  }
+  const unsigned threads = std::min<unsigned>(
+      unsigned(slabs.size()),
+      o.threads > 0 ? unsigned(o.threads) : std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::function<double(const Vec3&)>> distance;
+  for (unsigned t = 0; t < threads; ++t) distance.push_back(o.surface_distance_per_worker());
+  std::atomic<bool> stop{false};
+  detail::parallel_for(
+      threads, pieces.size(), stop, detail::CancelFlag{o.cancel, "decimate"},
+      [&](unsigned t, std::size_t k) {
+        collapse(pieces[k], o, distance[t]);
+        pieces[k].garbage_collection();
+      },
+      [](std::size_t) {});
+  // The slabs joined again at their band vertices (the same in every slab they are in).
+  TriMesh joined;
+  std::vector<std::uint32_t> joined_index(mesh.vertices.size(), std::uint32_t(-1));
+  std::vector<OpenTriMesh::VertexHandle> seeds;
+  for (OpenTriMesh& om : pieces) {
+    std::vector<std::uint32_t> index(om.n_vertices());
+    for (const auto v : om.vertices()) {
+      const std::uint32_t in = om.property(input_index, v);
+      std::uint32_t& j = joined_index[in];
+      if (!band[in] || j == std::uint32_t(-1)) {
+        j = std::uint32_t(joined.vertices.size());
+        joined.vertices.push_back(detail::to_vec(om.point(v)));
+        if (band[in]) seeds.push_back(OpenTriMesh::VertexHandle(int(j)));
+      }
+      index[std::size_t(v.idx())] = j;
+    }
+    for (const auto f : om.faces()) {
+      Triangle t;
+      int c = 0;
+      for (const auto v : om.fv_range(f)) t[c++] = index[std::size_t(v.idx())];
+      joined.triangles.push_back(t);
+    }
+  }
+  pieces.clear();
+  OpenTriMesh om = detail::to_openmesh(joined, "decimate");
+  collapse(om, o, o.surface_distance, &seeds);
   om.garbage_collection();
   mesh = detail::from_openmesh(om);
+  return slabs.size();
+}
+
+}  // namespace
+
+DecimateStats decimate(TriMesh& mesh, const DecimateOptions& o) {
+  require(std::isfinite(o.max_error) && o.max_error > 0, "decimate", "max_error", o.max_error,
+          "max_error > 0 mm");
+  require(std::isfinite(o.max_normal_deviation_deg) && o.max_normal_deviation_deg > 0 &&
+              o.max_normal_deviation_deg < 180,
+          "decimate", "max_normal_deviation_deg", o.max_normal_deviation_deg,
+          "0 < max_normal_deviation_deg < 180");
+  require(o.max_aspect_ratio == 0 || (std::isfinite(o.max_aspect_ratio) && o.max_aspect_ratio >= 1),
+          "decimate", "max_aspect_ratio", o.max_aspect_ratio, "0 (off) or >= 1");
+
+  DecimateStats st;
+  st.triangles_before = mesh.triangles.size();
+  st.vertices_before = mesh.vertices.size();
+  const std::vector<Vec3> before = mesh.vertices;
+
+  const bool bounded = o.bound_surface_distance && bool(o.surface_distance);
+  if (bounded && o.target_triangles == 0 && o.surface_distance_per_worker)
+    st.slabs = std::max<std::size_t>(1, decimate_in_slabs(mesh, o));
+  if (st.slabs == 1) {
+    OpenTriMesh om = detail::to_openmesh(mesh, "decimate");
+    collapse(om, o, o.surface_distance);
+    om.garbage_collection();
+    mesh = detail::from_openmesh(om);
+  }
   st.triangles_after = mesh.triangles.size();
   st.vertices_after = mesh.vertices.size();
   st.reached_target = o.target_triangles == 0 || st.triangles_after <= o.target_triangles;

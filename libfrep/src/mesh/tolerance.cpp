@@ -6,11 +6,14 @@
 #include "frep/mesh/tolerance.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
+#include <unordered_map>
 #include <vector>
 
 #include "float_rounding.hpp"
@@ -93,26 +96,34 @@ unsigned thread_count(int threads) {
 struct Deviation {
   double max = 0;
   std::size_t triangles_over = 0;
-  std::vector<std::uint32_t> over;  // those triangles, when asked for
+  std::vector<std::uint32_t> over;   // those triangles, when asked for
+  std::vector<double> per_triangle;  // each triangle's largest, when asked for
 };
 
+// The deviation of `m`'s triangles, or of those listed in `subset` only (per_triangle then has
+// an entry for every triangle, set for those).
 Deviation measure(const std::shared_ptr<const field::Tape>& tape, const TriMesh& m,
                   const Box3& region, unsigned threads, const std::atomic<bool>* cancel,
-                  double over = HUGE_VAL, bool list_over = false, int lattice = kMeasureLattice) {
-  const std::size_t chunks = (m.triangles.size() + kChunk - 1) / kChunk;
+                  double over = HUGE_VAL, bool list_over = false, int lattice = kMeasureLattice,
+                  bool keep_per_triangle = false,
+                  const std::vector<std::uint32_t>* subset = nullptr) {
+  const std::size_t count = subset ? subset->size() : m.triangles.size();
+  const std::size_t chunks = (count + kChunk - 1) / kChunk;
   threads = unsigned(std::clamp<std::size_t>(chunks, 1, threads));
   std::vector<FieldDistance> distance;
   const double cell = local_cell(m);
   for (unsigned t = 0; t < threads; ++t) distance.emplace_back(tape, region, cell);
   std::vector<Deviation> part(threads);
+  std::vector<double> per_triangle(keep_per_triangle ? m.triangles.size() : 0);
   std::atomic<bool> stop{false};
   const detail::CancelFlag flag{cancel, "mesh_to_tolerance"};
   detail::parallel_for(
       threads, chunks, stop, flag,
       [&](unsigned t, std::size_t c) {
-        const std::size_t end = std::min(m.triangles.size(), (c + 1) * kChunk);
+        const std::size_t end = std::min(count, (c + 1) * kChunk);
         Deviation& d = part[t];
-        for (std::size_t i = c * kChunk; i < end; ++i) {
+        for (std::size_t n = c * kChunk; n < end; ++n) {
+          const std::size_t i = subset ? (*subset)[n] : n;
           const Triangle& tri = m.triangles[i];
           const Vec3 &a = m.vertices[tri[0]], &b = m.vertices[tri[1]], &e = m.vertices[tri[2]];
           // The first corner only: in a closed mesh every vertex is some triangle's first.
@@ -122,6 +133,7 @@ Deviation measure(const std::shared_ptr<const field::Tape>& tape, const TriMesh&
           d.max = std::max(d.max, w);
           d.triangles_over += w > over;
           if (list_over && w > over) d.over.push_back(std::uint32_t(i));
+          if (keep_per_triangle) per_triangle[i] = w;
         }
       },
       [](std::size_t) {});
@@ -132,6 +144,49 @@ Deviation measure(const std::shared_ptr<const field::Tape>& tape, const TriMesh&
     all.over.insert(all.over.end(), d.over.begin(), d.over.end());
   }
   std::sort(all.over.begin(), all.over.end());
+  all.per_triangle = std::move(per_triangle);
+  return all;
+}
+
+// measure() of `edited`, a local edit of `before` whose triangles were measured as `was` (with
+// per_triangle): a triangle with the same corners in the same order, none of them moved, keeps
+// its value; only the others are sampled again (a crease repair changes a few per cent).
+Deviation measure_edit(const std::shared_ptr<const field::Tape>& tape, const TriMesh& before,
+                       const Deviation& was, const TriMesh& edited, const Box3& region,
+                       unsigned threads, const std::atomic<bool>* cancel, double over) {
+  const auto key = [](const Triangle& t) { return std::array<std::uint32_t, 3>{t[0], t[1], t[2]}; };
+  struct KeyHash {
+    std::size_t operator()(const std::array<std::uint32_t, 3>& k) const {
+      return std::hash<std::uint64_t>()((std::uint64_t(k[0]) << 32 | k[1]) ^
+                                        (std::uint64_t(k[2]) * 0x9E3779B97F4A7C15ull));
+    }
+  };
+  std::unordered_map<std::array<std::uint32_t, 3>, std::uint32_t, KeyHash> old;
+  old.reserve(before.triangles.size());
+  for (std::size_t i = 0; i < before.triangles.size(); ++i)
+    old.emplace(key(before.triangles[i]), std::uint32_t(i));
+  const auto kept_vertex = [&](std::uint32_t v) {
+    return v < before.vertices.size() && before.vertices[v] == edited.vertices[v];
+  };
+  std::vector<std::uint32_t> changed;
+  std::vector<double> value(edited.triangles.size(), 0.0);
+  for (std::size_t i = 0; i < edited.triangles.size(); ++i) {
+    const Triangle& t = edited.triangles[i];
+    const auto it = old.find(key(t));
+    if (it != old.end() && kept_vertex(t[0]) && kept_vertex(t[1]) && kept_vertex(t[2]))
+      value[i] = was.per_triangle[it->second];
+    else
+      changed.push_back(std::uint32_t(i));
+  }
+  Deviation d =
+      measure(tape, edited, region, threads, cancel, over, false, kMeasureLattice, true, &changed);
+  for (const std::uint32_t i : changed) value[i] = d.per_triangle[i];
+  Deviation all;
+  for (const double w : value) {
+    all.max = std::max(all.max, w);
+    all.triangles_over += w > over;
+  }
+  all.per_triangle = std::move(value);
   return all;
 }
 
@@ -285,7 +340,7 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
       continue;
     }
     Deviation d = measure(tape, next, options.region, threads, options.cancel,
-                          kUniformShare * tolerance, repairable);
+                          kUniformShare * tolerance, repairable, kMeasureLattice, repairable);
     // Few triangles over: creases the mesher could not sharpen, whose error falls only
     // linearly with the cell; a finer mesh everywhere would not pay. Only those are repaired:
     // many over are not creases (a field far from a distance, a thin part), and repairs there
@@ -299,7 +354,8 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
       detail::repair_creases(
           next, d.over, tape,
           {.limit = kUniformShare * tolerance, .h = h, .cancel = options.cancel});
-      d = measure(tape, next, options.region, threads, options.cancel, kUniformShare * tolerance);
+      d = measure_edit(tape, unrepaired, d, next, options.region, threads, options.cancel,
+                       kUniformShare * tolerance);
     }
     mesh = std::move(next);
     dev = d.max;
@@ -321,6 +377,11 @@ TriMesh mesh_to_tolerance(const model::Shape& shape, double tolerance, const Mes
   FieldDistance distance(tape, options.region, local_cell(mesh));
   DecimateOptions d;
   d.surface_distance = [&](const Vec3& p) { return distance(p); };
+  d.surface_distance_per_worker = [&, cell = local_cell(mesh)] {
+    auto own = std::make_shared<FieldDistance>(tape, options.region, cell);
+    return std::function<double(const Vec3&)>([own](const Vec3& p) { return (*own)(p); });
+  };
+  d.threads = int(threads);
   d.bound_surface_distance = true;
   d.cancel = options.cancel;
   // Decimation keeps the positions of the vertices it keeps. Rounded to float first (as STL and

@@ -37,6 +37,13 @@ struct DecimateOptions {
   /// surface, so the result keeps within max_error of the surface itself, not only of the input
   /// mesh.
   bool bound_surface_distance = false;
+  /// With bound_surface_distance and no target_triangles: makes one surface distance for each
+  /// worker thread (surface_distance itself need not be thread-safe). decimate() then cuts a
+  /// large mesh into slabs across its longest side and decimates them at once, their seams
+  /// last; the result does not depend on `threads`.
+  std::function<std::function<double(const Vec3&)>()> surface_distance_per_worker = {};
+  /// Worker threads for the slabs (0: every core).
+  int threads = 1;
   /// Set to true from anywhere to stop; decimate() then throws Error(Cancelled) and leaves
   /// the mesh as it was.
   const std::atomic<bool>* cancel = nullptr;
@@ -48,6 +55,8 @@ struct DecimateStats {
   std::size_t vertices_before = 0, vertices_after = 0;
   /// The budget was met (always true without one).
   bool reached_target = true;
+  /// Slabs decimated at once (DecimateOptions::surface_distance_per_worker); 1: the whole mesh.
+  std::size_t slabs = 1;
   /// Largest distance (mm) from an input vertex to the decimated surface, measured exactly
   /// (point-to-triangle over a grid of the new triangles). Decimation keeps the positions of
   /// the vertices it keeps, so the opposite direction, new vertices to the old surface, is 0.
