@@ -485,7 +485,7 @@ std::size_t decimate_in_slabs(TriMesh& mesh, const DecimateOptions& o) {
   }
   pieces.clear();
   OpenTriMesh om = detail::to_openmesh(joined, "decimate");
-  collapse(om, o, o.surface_distance, &seeds);
+  collapse(om, o, distance[0], &seeds);  // a warm cache of specialised tapes, if it has one
   om.garbage_collection();
   mesh = detail::from_openmesh(om);
   return slabs.size();
