@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "frep/error.hpp"
 #include "frep/field/bounds.hpp"
@@ -211,6 +212,41 @@ TEST(ToBrep, ThreadEndsAreBooleansOfTheirEndTurns) {
     for (const auto* r : {&fast, &whole}) {
       EXPECT_TRUE(r->valid);
       EXPECT_EQ(r->solids, 1u);
+    }
+    EXPECT_NEAR(fast.volume, whole.volume, 1e-6 * whole.volume);
+    EXPECT_EQ(fast.face_types, whole.face_types);
+    expect_box(fast.bbox, whole.bbox.lo, whole.bbox.hi, 1e-6);
+  }
+}
+
+// The same over seeded random threads (pitch, ridge, core, turns, hand, where the collar and the
+// cone reach): the thread's pieces are oriented by their lowest plane, not by OCCT's
+// classification, so a solid turned inside out would show here as a negative or wrong volume.
+TEST(ToBrep, ThreadEndsAreBooleansOfTheirEndTurnsOverRandomThreads) {
+  std::mt19937 rng(20);
+  const auto uniform = [&rng](double a, double b) {
+    return std::uniform_real_distribution<double>(a, b)(rng);
+  };
+  for (int trial = 0; trial < 4; ++trial) {
+    const double pitch = uniform(1, 2.5), rc = uniform(3, 6), turns = double(3 + trial % 3);
+    const double height = uniform(0.45, 0.65) * pitch, depth = uniform(0.8, 1.5);
+    const bool left = trial % 2 == 1;
+    SCOPED_TRACE("pitch " + std::to_string(pitch) + " rc " + std::to_string(rc) + " turns " +
+                 std::to_string(turns) + (left ? " left" : " right"));
+    const Shape ridge = translate(box(depth + 1, 1, height), rc + depth / 2 - 0.5, 0, 0);
+    const double z0 = -1.5 * pitch, z1 = (turns + 1.5) * pitch;
+    const Shape core = translate(cylinder(rc, z1 - z0), 0, 0, z0);
+    const Shape head = translate(cylinder(rc + depth + 2, uniform(1.2, 1.8) * pitch), 0, 0, z0);
+    const double top = z1 - uniform(0.6, 1.2) * pitch, r_tip = rc - 0.2;
+    const Shape tip = translate(cone(r_tip + top - z0 + 1, r_tip, top - z0 + 1), 0, 0, z0 - 1);
+    const Shape right = helical_sweep(ridge, pitch, turns);
+    const Shape helix = left ? scale(right, Vec3(1, -1, 1)) : right;
+    const auto fast = exact_brep(intersect(unite({core, helix, head}), tip));
+    const auto whole = exact_brep(intersect(tip, unite(unite(core, helix), head)));
+    for (const auto* r : {&fast, &whole}) {
+      EXPECT_TRUE(r->valid);
+      EXPECT_EQ(r->solids, 1u);
+      EXPECT_GT(r->volume, 0);
     }
     EXPECT_NEAR(fast.volume, whole.volume, 1e-6 * whole.volume);
     EXPECT_EQ(fast.face_types, whole.face_types);
@@ -582,6 +618,25 @@ TEST(SurfaceDeviation, FindsASolidOfAnotherShape) {
   EXPECT_GT(
       step::surface_deviation(step::lower_exact(model::cylinder(3, 10), world, {}), tube, 0.05),
       0.5);
+}
+
+// The samples follow the faces' areas but every face gets some: a hole of 0.2 mm radius in a
+// plate of 100 mm (a thousandth of its area) that should have been 0.3 mm is found 0.1 mm off.
+TEST(SurfaceDeviation, FindsASmallFaceOffTheModel) {
+  const auto plate = [](double hole) {
+    return model::subtract(
+        {model::box(100, 100, 2), model::translate(model::cylinder(hole, 4), 20, 20, -2)});
+  };
+  const Box3 world = Box3::from_corners(Vec3(-51, -51, -2), Vec3(51, 51, 2));
+  const double deflection = 0.005;
+  EXPECT_LT(
+      step::surface_deviation(step::lower_exact(plate(0.3), world, {}), plate(0.3), deflection),
+      3 * deflection);
+  Vec3 at = Vec3::Zero();
+  const double off = step::surface_deviation(step::lower_exact(plate(0.2), world, {}), plate(0.3),
+                                             deflection, &at);
+  EXPECT_NEAR(off, 0.1, 0.01);
+  EXPECT_NEAR(std::hypot(at.x() - 20, at.y() - 20), 0.2, 0.01);
 }
 
 TEST(BrepMode, ParsesTheThreeSpellings) {

@@ -11,8 +11,10 @@
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakeSolid.hxx>
 #include <BRepBuilderAPI_MakeVertex.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
+#include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepClass3d_SolidClassifier.hxx>
 #include <BRepGProp.hxx>
@@ -31,6 +33,8 @@
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
+#include <TopoDS_Shell.hxx>
+#include <TopoDS_Solid.hxx>
 #include <algorithm>
 #include <cmath>
 #include <gp_Circ.hxx>
@@ -177,12 +181,70 @@ bool add_high_end(const Turn& t, int k, double zb, std::vector<TopoDS_Face>& fac
   return true;
 }
 
+Bnd_Box box_of(const TopoDS_Shape& s) {
+  Bnd_Box b;
+  BRepBndLib::Add(s, b, false);
+  return b;
+}
+
+double z_min(const Bnd_Box& b) {
+  double x0, y0, z0, x1, y1, z1;
+  b.Get(x0, y0, z0, x1, y1, z1);
+  return z0;
+}
+
+// Whether the closed `shell` bounds its solid as it is oriented, told by its lowest face when
+// that is a plane normal to z (a thread's end disc, a screw head's top): its normal must point
+// down. Nothing when there is no such face (the caller then lets OCCT classify).
+std::optional<bool> outward_by_lowest_plane(const TopoDS_Shell& shell) {
+  Bnd_Box box;
+  BRepBndLib::Add(shell, box, false);
+  if (box.IsVoid()) return std::nullopt;
+  const double z0 = z_min(box) + box.GetGap();  // the box is widened by the tolerances
+  const double near = 1e-6 * std::sqrt(box.SquareExtent()) + 1e-6;
+  for (TopExp_Explorer f(shell, TopAbs_FACE); f.More(); f.Next()) {
+    const TopoDS_Face face = TopoDS::Face(f.Current());
+    const BRepAdaptor_Surface surface(face, false);
+    if (surface.GetType() != GeomAbs_Plane) continue;
+    const gp_Pln plane = surface.Plane();
+    gp_Dir normal = plane.Axis().Direction();
+    if (std::abs(std::abs(normal.Z()) - 1) > 1e-9) continue;
+    if (std::abs(plane.Location().Z() - z0) > near) continue;
+    if (!plane.Position().Direct()) normal.Reverse();  // the normal of the surface's (u, v)
+    if (face.Orientation() == TopAbs_REVERSED) normal.Reverse();
+    return normal.Z() < 0;
+  }
+  return std::nullopt;
+}
+
+// sewn_solid() for the thread's pieces: the solid is oriented by its lowest face where that is
+// a plane normal to z, instead of by OCCT's classification of a point, which builds a
+// polyhedron of every swept face (0.08 s of a bolt's 168 faces).
+TopoDS_Shape sewn_thread(const std::vector<TopoDS_Face>& faces, double tolerance) {
+  BRepBuilderAPI_Sewing sew(tolerance);
+  for (const TopoDS_Face& f : faces) sew.Add(f);
+  sew.Perform();
+  TopExp_Explorer shells(sew.SewedShape(), TopAbs_SHELL);
+  if (!shells.More()) return {};
+  TopoDS_Shell shell = TopoDS::Shell(shells.Current());
+  shells.Next();
+  if (shells.More() || !BRep_Tool::IsClosed(shell) || sew.NbFreeEdges() > 0) return {};
+  const std::optional<bool> outward = outward_by_lowest_plane(shell);
+  if (outward && !*outward) shell.Reverse();
+  BRepBuilderAPI_MakeSolid make(shell);
+  if (!make.IsDone()) return {};
+  TopoDS_Solid solid = make.Solid();
+  if (!outward) BRepLib::OrientClosedSolid(solid);
+  if (!BRepCheck_Analyzer(solid).IsValid()) return {};
+  return solid;
+}
+
 // The solid of turns k0 .. k1 - 1 on the core from za to zb, in the sweep's frame.
 TopoDS_Shape turns_solid(const Turn& t, int k0, int k1, double za, double zb) {
   std::vector<TopoDS_Face> faces;
   add_turns(t, k0, k1, faces);
   if (!add_low_end(t, k0, za, faces) || !add_high_end(t, k1, zb, faces)) return {};
-  return sewn_solid(faces, 1e-5);
+  return sewn_thread(faces, 1e-5);
 }
 
 enum class Op { Fuse, Common, Cut };
@@ -229,18 +291,6 @@ double volume(const TopoDS_Shape& s) {
   GProp_GProps props;
   BRepGProp::VolumeProperties(s, props);
   return props.Mass();
-}
-
-Bnd_Box box_of(const TopoDS_Shape& s) {
-  Bnd_Box b;
-  BRepBndLib::Add(s, b, false);
-  return b;
-}
-
-double z_min(const Bnd_Box& b) {
-  double x0, y0, z0, x1, y1, z1;
-  b.Get(x0, y0, z0, x1, y1, z1);
-  return z0;
 }
 
 double z_max(const Bnd_Box& b) {
@@ -376,7 +426,7 @@ TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double 
   for (const TopoDS_Face& f : local) builder.Add(c, f);
   for (TopExp_Explorer f(to_world(c), TopAbs_FACE); f.More(); f.Next())
     faces.push_back(TopoDS::Face(f.Current()));
-  return sewn_solid(faces, 1e-5);
+  return sewn_thread(faces, 1e-5);
 }
 
 }  // namespace frep::exchange::step

@@ -90,8 +90,9 @@ TopoDS_Shape mesh_to_solid(const mesh::TriMesh& mesh, bool merge_coplanar);
 TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance, bool check = true);
 
 /// How far the faces of `brep` stray from the surface of `model` (surface_check.cpp), sampled on
-/// each face at the (u, v) centres of up to 60000 triangles (spread over every face) of the faces'
-/// triangulations with `deflection` (mm; made when missing, left on the shape): the largest
+/// each face at the (u, v) centres of triangles of the faces' triangulations with `deflection`
+/// (mm; made when missing, left on the shape), about 20000 in all shared out by face area and at
+/// least 40 on each face (all of a face's triangles when it has fewer): the largest
 /// distance estimate |F| / |∇F| of the model's field, where the field does not change sign
 /// across the face within 1.5 deflections. A wrong boolean result (a bore lost from a nut's
 /// hole) has faces far off the model; an exact BRep of it is within its approximations (1e-4

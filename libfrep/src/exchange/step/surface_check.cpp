@@ -11,6 +11,8 @@
 #include <TopoDS.hxx>
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "frep/field/gradient_eval.hpp"
 #include "frep/field/tape.hpp"
@@ -22,20 +24,40 @@ double surface_deviation(const TopoDS_Shape& brep, const model::Shape& model, do
                          Vec3* worst) {
   BRepMesh_IncrementalMesh(brep, deflection, false, 0.5);
   field::GradientEvaluator field(field::compile(model));
-  std::size_t faces = 0;
-  for (TopExp_Explorer f(brep, TopAbs_FACE); f.More(); f.Next()) ++faces;
-  const int per_face = int(std::max<std::size_t>(200, 60000 / std::max<std::size_t>(faces, 1)));
-  const double step = 1.5 * deflection;
-  double most = 0;
+  // The faces' triangulations and areas: the samples are shared out by area, at least
+  // kFewest on each face, so that a small face is checked as well as a large one and a body of
+  // many faces costs no more than one of few.
+  constexpr double kSamples = 20000, kFewest = 40;
+  std::vector<std::pair<TopoDS_Face, Handle(Poly_Triangulation)>> faces;
+  std::vector<double> areas;
+  double total = 0;
   for (TopExp_Explorer f(brep, TopAbs_FACE); f.More(); f.Next()) {
     const TopoDS_Face& face = TopoDS::Face(f.Current());
     TopLoc_Location loc;
     const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
     if (tri.IsNull() || !tri->HasUVNodes()) return HUGE_VAL;  // not checked: not known right
+    double area = 0;
+    for (int i = 1; i <= tri->NbTriangles(); ++i) {
+      int a, b, c;
+      tri->Triangle(i).Get(a, b, c);
+      const gp_XYZ pa = tri->Node(a).XYZ();
+      area += 0.5 * (tri->Node(b).XYZ() - pa).Crossed(tri->Node(c).XYZ() - pa).Modulus();
+    }
+    faces.emplace_back(face, tri);
+    areas.push_back(area);
+    total += area;
+  }
+  const double step = 1.5 * deflection;
+  double most = 0;
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const TopoDS_Face& face = faces[k].first;
+    const Handle(Poly_Triangulation)& tri = faces[k].second;
     const BRepAdaptor_Surface surface(face);
     const bool reversed = face.Orientation() == TopAbs_REVERSED;
     const int triangles = tri->NbTriangles();
-    for (int i = 1; i <= triangles; i += std::max(1, triangles / per_face)) {
+    const double share = total > 0 ? kSamples * areas[k] / total : 0;
+    const int samples = int(std::max(kFewest, std::ceil(share)));
+    for (int i = 1; i <= triangles; i += std::max(1, triangles / samples)) {
       // The point of the face at the triangle's centre in (u, v): on the face itself, inside it.
       int a, b, c;
       tri->Triangle(i).Get(a, b, c);
