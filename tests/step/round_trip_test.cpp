@@ -325,6 +325,9 @@ TEST_P(RoundTrip, EveryBodyReadsBackAsOneValidSolid) {
   fs::create_directories(dir);
   const fs::path p = dir / "part.step";
   const StepReport rep = write_step(p, bodies);
+  // write_step() read its file back without healing shapes of planar faces: a healing reader
+  // (every shape healed, what FreeCAD does) finds the same.
+  EXPECT_EQ(check_step(p, rep.bodies, StepReadBack::Healed), std::vector<std::string>{});
   const test::ReadStep r = test::read_step(p);
   ASSERT_EQ(r.parts.size(), bodies.size());
   std::map<std::string, const test::ReadShape*> by_name;

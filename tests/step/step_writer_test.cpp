@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "frep/error.hpp"
@@ -237,6 +238,75 @@ TEST_F(StepFiles, RefusalLeavesNoFileAndKeepsTheOldOne) {
   EXPECT_THROW(write_step(dir_ / "new.step", {{"handle", handle, std::nullopt, ""}}, o), Error);
   EXPECT_FALSE(fs::exists(dir_ / "new.step"));
   EXPECT_EQ(files_in_dir(), 1u);
+}
+
+// The STEP text `text` with `edit` applied to the first entity line that contains `entity`.
+std::string edit_first(std::string text, const std::string& entity,
+                       const std::function<void(std::string&)>& edit) {
+  const std::size_t at = text.find(entity);
+  if (at == std::string::npos) return text;
+  const std::size_t begin = text.rfind('\n', at) + 1, end = text.find(';', at);
+  std::string line = text.substr(begin, end - begin);
+  edit(line);
+  return text.replace(begin, end - begin, line);
+}
+
+// check_step() is what write_step() runs on its file before renaming it into place. Its fast read
+// (a box's planar faces unhealed, a cylinder's curved ones healed) refuses a file that lost a
+// face, and one of another volume than written; a face turned inside out, which the healing
+// reader mends, fails unhealed and passes Fast by its healing second read.
+TEST_F(StepFiles, CheckRefusesWhatDoesNotReadBackValid) {
+  for (const auto& [name, shape] : std::vector<std::pair<std::string, Shape>>{
+           {"box", box(4, 6, 8)}, {"cylinder", cylinder(2, 5)}}) {
+    SCOPED_TRACE(name);
+    const fs::path p = dir_ / (name + ".step");
+    const StepReport rep = write_step(p, {{name, shape, std::nullopt, ""}});
+    ASSERT_EQ(rep.bodies.size(), 1u);
+    for (StepReadBack how :
+         {StepReadBack::Fast, StepReadBack::PlanarUnhealed, StepReadBack::Healed})
+      EXPECT_TRUE(check_step(p, rep.bodies, how).empty());
+    const std::string text = read_text(p);
+    const auto write = [&](const std::string& t) {
+      const fs::path q = dir_ / "edited.step";
+      std::ofstream(q) << t;
+      return q;
+    };
+
+    // One face fewer in the closed shell: open, and short of volume.
+    const fs::path open = write(edit_first(text, "CLOSED_SHELL", [](std::string& l) {
+      const std::size_t first = l.find("(#", l.find("CLOSED_SHELL"));
+      l.erase(first + 1, l.find(',', first) - first);
+    }));
+    ASSERT_NE(read_text(open), text);
+    for (StepReadBack how : {StepReadBack::Fast, StepReadBack::Healed}) {
+      const std::vector<std::string> problems = check_step(open, rep.bodies, how);
+      ASSERT_EQ(problems.size(), 1u);
+      EXPECT_EQ(problems[0].rfind("body '" + name + "' reads back ", 0), 0u) << problems[0];
+    }
+
+    // A face turned inside out: the healing reader turns it back, so Fast takes the file (its
+    // second read) where the box's unhealed read alone does not.
+    const fs::path flipped = write(edit_first(text, "ADVANCED_FACE", [](std::string& l) {
+      const std::size_t sense = l.rfind(',') + 1;
+      l.replace(sense, 3, l.substr(sense, 3) == ".T." ? ".F." : ".T.");
+    }));
+    ASSERT_NE(read_text(flipped), text);
+    EXPECT_TRUE(check_step(flipped, rep.bodies, StepReadBack::Fast).empty());
+    EXPECT_TRUE(check_step(flipped, rep.bodies, StepReadBack::Healed).empty());
+    EXPECT_EQ(check_step(flipped, rep.bodies, StepReadBack::PlanarUnhealed).size(),
+              name == "box" ? 1u : 0u);
+
+    // Written as a solid of another volume.
+    std::vector<BrepBody> other = rep.bodies;
+    other[0].volume *= 1.01;
+    const std::vector<std::string> volume = check_step(p, other, StepReadBack::Fast);
+    ASSERT_EQ(volume.size(), 1u);
+    EXPECT_NE(volume[0].find("volume"), std::string::npos) << volume[0];
+    other = rep.bodies;
+    other[0].name = "other";
+    EXPECT_EQ(check_step(p, other),
+              std::vector<std::string>{"body 'other' reads back not found by its name"});
+  }
 }
 
 TEST_F(StepFiles, BadArgumentsAreOneLineErrors) {

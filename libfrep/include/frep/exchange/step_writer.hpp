@@ -38,9 +38,28 @@ struct StepReport {
   double seconds = 0;            ///< wall time: lowering, meshing, writing
 };
 
+/// How check_step() reads a STEP file back with OCCT's XDE reader.
+enum class StepReadBack {
+  /// Shapes of planar faces only without the reader's shape healing, the others with it; a file
+  /// that fails so is judged on a read with healing throughout (Healed).
+  Fast,
+  PlanarUnhealed,  ///< as Fast, without the second read
+  Healed,          ///< with the reader's shape healing (ShapeFix_Shape) throughout, its default
+};
+
+/// The check write_step() makes of its file before renaming it into place: `path`, read back
+/// with OCCT's XDE reader, holds every body of `bodies` by its name as BRepCheck-valid
+/// BrepBody::solids closed solids of BrepBody::volume within 0.5 %. Returns one line per body
+/// that fails ("body 'gear' reads back invalid (BRepCheck)") or one for a file that does not
+/// read; empty when all pass. Throws Error(Evaluation) when OpenCASCADE fails.
+std::vector<std::string> check_step(const std::filesystem::path& path,
+                                    const std::vector<BrepBody>& bodies,
+                                    StepReadBack how = StepReadBack::Fast);
+
 /// Writes `bodies` (at least one) to the STEP file `path` (.step or .stp). The file is written
 /// to a temporary file in the same folder and renamed, so a failure never leaves a partial
-/// file (nor replaces an existing one). OCCT's own console output is silenced.
+/// file (nor replaces an existing one), and the file is only put in place when it passes
+/// check_step() (StepReadBack::Fast). OCCT's own console output is silenced.
 /// Throws frep::Error as to_brep() does, Io when the file cannot be written, and
 /// InvalidParameter for an empty body list.
 StepReport write_step(const std::filesystem::path& path, const std::vector<Body>& bodies,

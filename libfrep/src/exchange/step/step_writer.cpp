@@ -4,6 +4,7 @@
 #include "frep/exchange/step_writer.hpp"
 
 #include <unistd.h>
+#include <BRepAdaptor_Curve.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
@@ -39,14 +40,19 @@
 #include <XCAFDoc_MaterialTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
 #include <XCAFDoc_Volume.hxx>
+#include <XSAlgo.hxx>
+#include <XSAlgo_AlgoContainer.hxx>
 
 #include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <sstream>
 #include <system_error>
+#include <thread>
 
 #include "frep/error.hpp"
 #include "frep/field/bounds.hpp"
@@ -108,42 +114,14 @@ GProp_GProps properties(const TopoDS_Shape& s, double eps, bool volume) {
   return props;
 }
 
-// The optimal box, widened to a triangulation's (within 1e-3 of the size): the optimal box
-// alone misses extremes of rational B-spline faces by up to 1%. The optimal box of an analytic
-// face is cheap and exact; that of a free-form face (a thread's swept faces) is costly and is
-// taken only where the face may reach past the box of the others: where its triangulation,
-// widened by the triangulation's deflection, is not inside it.
-Box3 fine_box(const TopoDS_Shape& s, double size) {
-  BRepMesh_IncrementalMesh(s, 1e-3 * size, false, 0.5);
-  Bnd_Box box;                                             // inside the shape's true box
-  std::vector<std::pair<TopoDS_Face, Bnd_Box>> free_form;  // with the box that holds each
-  for (TopExp_Explorer f(s, TopAbs_FACE); f.More(); f.Next()) {
-    const TopoDS_Face& face = TopoDS::Face(f.Current());
-    const GeomAbs_SurfaceType type = BRepAdaptor_Surface(face, false).GetType();
-    TopLoc_Location loc;
-    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
-    if (tri.IsNull() || type == GeomAbs_Plane || type == GeomAbs_Cylinder || type == GeomAbs_Cone ||
-        type == GeomAbs_Sphere || type == GeomAbs_Torus) {
-      BRepBndLib::AddOptimal(face, box, false, false);
-      continue;
-    }
-    Bnd_Box nodes;
-    for (int k = 1; k <= tri->NbNodes(); ++k)
-      nodes.Add(tri->Node(k).Transformed(loc.Transformation()));
-    box.Add(nodes);
-    nodes.Enlarge(tri->Deflection() + BRep_Tool::Tolerance(face));
-    free_form.emplace_back(face, nodes);
-  }
-  const auto inside = [](const Bnd_Box& a, const Bnd_Box& b) {
-    double a0, a1, a2, a3, a4, a5, b0, b1, b2, b3, b4, b5;
-    a.Get(a0, a1, a2, a3, a4, a5);
-    b.Get(b0, b1, b2, b3, b4, b5);
-    return a0 >= b0 && a1 >= b1 && a2 >= b2 && a3 <= b3 && a4 <= b4 && a5 <= b5;
-  };
-  Bnd_Box opt;
-  for (const auto& [face, held] : free_form)
-    if (!inside(held, box)) BRepBndLib::AddOptimal(face, opt, false, false);
-  box.Add(opt);
+// Whether every edge of `s` is a line segment.
+bool all_straight(const TopoDS_Shape& s) {
+  for (TopExp_Explorer e(s, TopAbs_EDGE); e.More(); e.Next())
+    if (BRepAdaptor_Curve(TopoDS::Edge(e.Current())).GetType() != GeomAbs_Line) return false;
+  return true;
+}
+
+Box3 to_box3(const Bnd_Box& box) {
   double a[6];
   box.Get(a[0], a[1], a[2], a[3], a[4], a[5]);
   Box3 out;
@@ -152,6 +130,58 @@ Box3 fine_box(const TopoDS_Shape& s, double size) {
     out.hi[i] = a[i + 3];
   }
   return out;
+}
+
+// The optimal box, widened to a triangulation's (within 1e-3 of the size): the optimal box
+// alone misses extremes of rational B-spline faces by up to 1%. The optimal box of a face of
+// a plane, cylinder, cone or sphere is cheap and exact; that of a torus or free-form face (a
+// thread's swept faces, a gear's flanks, a worm wheel's throat) is costly and is taken only
+// where the face may reach past the box of the others: where its rough box (which holds the
+// face: its surface's box over the face's parameter range, or its poles') is not inside it.
+// A solid of planar faces and straight edges (a mesh-based body) has the box of its vertices.
+Box3 fine_box(const TopoDS_Shape& s, double size) {
+  if (all_planar(s) && all_straight(s)) {
+    Bnd_Box box;
+    for (TopExp_Explorer v(s, TopAbs_VERTEX); v.More(); v.Next())
+      box.Add(BRep_Tool::Pnt(TopoDS::Vertex(v.Current())));
+    return to_box3(box);
+  }
+  BRepMesh_IncrementalMesh(s, 1e-3 * size, false, 0.5);
+  Bnd_Box box;                                          // inside the shape's true box
+  std::vector<std::pair<TopoDS_Face, Bnd_Box>> costly;  // with the box that holds each
+  for (TopExp_Explorer f(s, TopAbs_FACE); f.More(); f.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(f.Current());
+    const GeomAbs_SurfaceType type = BRepAdaptor_Surface(face, false).GetType();
+    TopLoc_Location loc;
+    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
+    if (tri.IsNull() || type == GeomAbs_Plane || type == GeomAbs_Cylinder || type == GeomAbs_Cone ||
+        type == GeomAbs_Sphere) {
+      BRepBndLib::AddOptimal(face, box, false, false);
+      continue;
+    }
+    Bnd_Box nodes;
+    for (int k = 1; k <= tri->NbNodes(); ++k)
+      nodes.Add(tri->Node(k).Transformed(loc.Transformation()));
+    box.Add(nodes);
+    Bnd_Box rough;
+    BRepBndLib::Add(face, rough, false);
+    costly.emplace_back(face, rough);
+  }
+  // Whether `a` without its gap (the tolerances the rough box is widened by: the optimal box is
+  // not) is inside `b`.
+  const auto inside = [](const Bnd_Box& a, const Bnd_Box& b) {
+    double a0, a1, a2, a3, a4, a5, b0, b1, b2, b3, b4, b5;
+    a.Get(a0, a1, a2, a3, a4, a5);
+    b.Get(b0, b1, b2, b3, b4, b5);
+    const double g = a.GetGap();
+    return a0 + g >= b0 && a1 + g >= b1 && a2 + g >= b2 && a3 - g <= b3 && a4 - g <= b4 &&
+           a5 - g <= b5;
+  };
+  Bnd_Box opt;
+  for (const auto& [face, held] : costly)
+    if (!inside(held, box)) BRepBndLib::AddOptimal(face, opt, false, false);
+  box.Add(opt);
+  return to_box3(box);
 }
 
 // Volume by adaptive integration (the fixed Gauss rule is off by up to 0.4 % on B-spline faces: the
@@ -249,10 +279,14 @@ std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOpt
     bool checked = false;  // BRepCheck-valid already (auto mode checks the exact BRep)
     try {
       l.shape = step::lower_exact(bodies[i].shape, worlds[i], subs[i]);
+      // A body that is one mesh-based part is the solid mesh_to_solid() made and checked.
+      const bool one_mesh = std::any_of(subs[i].begin(), subs[i].end(), [&](const auto& sub) {
+        return sub.second.IsSame(l.shape);
+      });
       // OCCT's booleans of helical sweeps (threads) sometimes give an invalid solid: in auto
       // mode that body is meshed too, like a node without an exact lowering.
-      checked = o.mode == BrepMode::Auto;
-      if (o.mode == BrepMode::Auto && !BRepCheck_Analyzer(l.shape).IsValid()) {
+      checked = o.mode == BrepMode::Auto || one_mesh;
+      if (o.mode == BrepMode::Auto && !one_mesh && !BRepCheck_Analyzer(l.shape).IsValid()) {
         ShapeFix_Shape fix(l.shape);
         fix.Perform();
         l.shape = fix.Shape();
@@ -290,7 +324,7 @@ std::vector<Lowered> lower_bodies(const std::vector<Body>& bodies, const BrepOpt
       // thread): in auto mode the whole body is meshed instead.
       const bool occt_failed = e.code() == ErrorCode::Evaluation;
       if ((e.code() != ErrorCode::Unsupported && !occt_failed) || o.mode != BrepMode::Auto) throw;
-      checked = false;
+      checked = true;  // mesh_to_solid() checks the solid it makes
       used += mesh_whole_body(
           l, bodies, i, worlds[i], o, o.face_budget > used ? o.face_budget - used : 1,
           occt_failed ? std::string("OCCT failed on the exact BRep") : e.where());
@@ -355,60 +389,133 @@ std::string label_name(const TDF_Label& l) {
   return TCollection_AsciiString(n->Get()).ToCString();
 }
 
-// Reads the written file back as a receiving system would (XDE reader, names on) and checks
-// every body: found by name, BRepCheck-valid, as many closed solids as written, the same
-// volume within 0.5 %. Returns the bodies that fail, with what is wrong: a STEP that would not
-// read back valid is not put in place.
-std::vector<std::pair<std::size_t, std::string>> verify_step(const std::filesystem::path& file,
-                                                             const std::vector<Lowered>& lowered) {
+// The STEP reader's shape healing (XSAlgo_AlgoContainer::ProcessShape: ShapeFix_Shape on every
+// shape read) switched off while alive for shapes of planar faces only. Healing is what gives
+// the other faces their 2D curves (the writer leaves them out), but planar faces need none (OCCT
+// makes them on the fly), and on a mesh-based body of thousands of faces healing is most of the
+// reading (ShapeFix_Shell orienting faces that are oriented already). The container is global
+// and FreeCAD shares the process: the one before is put back after, another thread's reads are
+// healed as before meanwhile, and two of these are never alive at once.
+class HealCurvedOnly {
+ public:
+  HealCurvedOnly() : lock_(mutex()) {
+    XSAlgo::Init();
+    previous_ = XSAlgo::AlgoContainer();
+    XSAlgo::SetAlgoContainer(new Container(std::this_thread::get_id()));
+  }
+  ~HealCurvedOnly() { XSAlgo::SetAlgoContainer(previous_); }
+  HealCurvedOnly(const HealCurvedOnly&) = delete;
+  HealCurvedOnly& operator=(const HealCurvedOnly&) = delete;
+
+ private:
+  class Container : public XSAlgo_AlgoContainer {
+   public:
+    explicit Container(std::thread::id reader) : reader_(reader) {}
+    TopoDS_Shape ProcessShape(const TopoDS_Shape& shape, Standard_Real precision,
+                              Standard_Real max_tolerance, Standard_CString resource,
+                              Standard_CString sequence, Handle(Standard_Transient) & info,
+                              const Message_ProgressRange& progress,
+                              Standard_Boolean non_manifold) const override {
+      if (std::this_thread::get_id() == reader_ && all_planar(shape)) return shape;
+      return XSAlgo_AlgoContainer::ProcessShape(shape, precision, max_tolerance, resource, sequence,
+                                                info, progress, non_manifold);
+    }
+
+   private:
+    std::thread::id reader_;
+  };
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  Handle(XSAlgo_AlgoContainer) previous_;
+};
+
+// The parts of the STEP file `file` by product name, read as a receiving system would (XDE
+// reader, names on), with the reader's shape healing on every shape or (without `heal_planar`)
+// on those with other than planar faces only; false when the file does not read.
+bool read_parts(const std::filesystem::path& file, bool heal_planar,
+                std::map<std::string, TopoDS_Shape>& by_name) {
+  std::optional<HealCurvedOnly> curved_only;
+  if (!heal_planar) curved_only.emplace();
   Handle(TDocStd_Document) doc;
   XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
   STEPCAFControl_Reader reader;
   reader.SetNameMode(true);
   reader.SetColorMode(false);
-  if (reader.ReadFile(file.string().c_str()) != IFSelect_RetDone || !reader.Transfer(doc)) {
-    XCAFApp_Application::GetApplication()->Close(doc);
-    return {{0, "the file does not read back"}};
-  }
-  Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
-  TDF_LabelSequence all;
-  shapes->GetShapes(all);
-  std::map<std::string, TopoDS_Shape> by_name;
-  for (int k = 1; k <= all.Length(); ++k) {
-    if (!shapes->IsAssembly(all.Value(k)))
-      by_name.emplace(label_name(all.Value(k)), shapes->GetShape(all.Value(k)));
-  }
-  std::vector<std::pair<std::size_t, std::string>> problems;
-  for (std::size_t i = 0; i < lowered.size(); ++i) {
-    const Lowered& l = lowered[i];
-    std::string what;
-    const auto it = by_name.find(l.info.name);
-    if (it == by_name.end()) {
-      what = "not found by its name";
-    } else {
-      const TopoDS_Shape& s = it->second;
-      const GProp_GProps props = properties(s, 1e-5, true);  // ample for a check to 5e-3
-      std::size_t closed = 0;
-      for (TopExp_Explorer e(s, TopAbs_SOLID); e.More(); e.Next()) {
-        TopExp_Explorer shell(e.Current(), TopAbs_SHELL);
-        if (shell.More() && BRep_Tool::IsClosed(shell.Current())) ++closed;
-      }
-      const double v = props.Mass();
-      if (!BRepCheck_Analyzer(s).IsValid()) what = "invalid (BRepCheck)";
-      if (count(s, TopAbs_SOLID) != l.info.solids || closed != l.info.solids) {
-        what += std::string(what.empty() ? "" : ", ") + std::to_string(count(s, TopAbs_SOLID)) +
-                " solid(s) (" + std::to_string(closed) + " closed) instead of " +
-                std::to_string(l.info.solids);
-      }
-      if (!(std::abs(v - l.info.volume) <= 5e-3 * std::abs(l.info.volume))) {
-        what += std::string(what.empty() ? "" : ", ") + "volume " + fmt(v) + " mm3 instead of " +
-                fmt(l.info.volume);
-      }
+  const bool read =
+      reader.ReadFile(file.string().c_str()) == IFSelect_RetDone && reader.Transfer(doc);
+  if (read) {
+    Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+    TDF_LabelSequence all;
+    shapes->GetShapes(all);
+    for (int k = 1; k <= all.Length(); ++k) {
+      if (!shapes->IsAssembly(all.Value(k)))
+        by_name.emplace(label_name(all.Value(k)), shapes->GetShape(all.Value(k)));
     }
-    if (!what.empty()) problems.emplace_back(i, "body '" + l.info.name + "' reads back " + what);
   }
   XCAFApp_Application::GetApplication()->Close(doc);
+  return read;
+}
+
+// What is wrong with `s`, read back for `body`: BRepCheck-valid, as many closed solids as
+// written, the same volume within 0.5 %; empty when nothing.
+std::string read_back_problem(const TopoDS_Shape& s, const BrepBody& body) {
+  std::string what;
+  std::size_t closed = 0;
+  for (TopExp_Explorer e(s, TopAbs_SOLID); e.More(); e.Next()) {
+    TopExp_Explorer shell(e.Current(), TopAbs_SHELL);
+    if (shell.More() && BRep_Tool::IsClosed(shell.Current())) ++closed;
+  }
+  if (!BRepCheck_Analyzer(s).IsValid()) what = "invalid (BRepCheck)";
+  if (count(s, TopAbs_SOLID) != body.solids || closed != body.solids) {
+    what += std::string(what.empty() ? "" : ", ") + std::to_string(count(s, TopAbs_SOLID)) +
+            " solid(s) (" + std::to_string(closed) + " closed) instead of " +
+            std::to_string(body.solids);
+  }
+  const double v = properties(s, 1e-5, true).Mass();  // ample for a check to 5e-3
+  if (!(std::abs(v - body.volume) <= 5e-3 * std::abs(body.volume))) {
+    what += std::string(what.empty() ? "" : ", ") + "volume " + fmt(v) + " mm3 instead of " +
+            fmt(body.volume);
+  }
+  return what;
+}
+
+// The bodies of `bodies` that `file` does not hold as written, with what is wrong, read back
+// as read_parts() does.
+std::vector<std::pair<std::size_t, std::string>> read_back_problems(
+    const std::filesystem::path& file, const std::vector<const BrepBody*>& bodies,
+    bool heal_planar) {
+  std::map<std::string, TopoDS_Shape> by_name;
+  if (!read_parts(file, heal_planar, by_name)) return {{0, "the file does not read back"}};
+  std::vector<std::pair<std::size_t, std::string>> problems;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const auto it = by_name.find(bodies[i]->name);
+    const std::string what =
+        it == by_name.end() ? "not found by its name" : read_back_problem(it->second, *bodies[i]);
+    if (!what.empty())
+      problems.emplace_back(i, "body '" + bodies[i]->name + "' reads back " + what);
+  }
   return problems;
+}
+
+// Reads the written file back as a receiving system would and checks every body: found by name,
+// BRepCheck-valid, as many closed solids as written, the same volume within 0.5 %. Returns the
+// bodies that fail, with what is wrong: a STEP that would not read back valid is not put in place.
+// Fast reads shapes of planar faces without the reader's shape healing (most of the reading of a
+// mesh-based body): one that passes so passes healed too, as healing only mends what its own
+// analysis finds wrong and a valid closed solid of the written volume gives it nothing to mend
+// (the round-trip test checks the healing read on the whole catalogue). A file that fails so is
+// judged on the default, healing read, so that no file a healing reader takes is refused.
+std::vector<std::pair<std::size_t, std::string>> verify_step(
+    const std::filesystem::path& file, const std::vector<const BrepBody*>& bodies,
+    StepReadBack how) {
+  if (how != StepReadBack::Healed) {
+    auto problems = read_back_problems(file, bodies, false);
+    if (problems.empty() || how == StepReadBack::PlanarUnhealed) return problems;
+  }
+  return read_back_problems(file, bodies, true);
 }
 
 // The rigid moves (translations, rotations) at the root of `s`, outermost first, as one gp_Trsf;
@@ -539,6 +646,20 @@ std::string brep_string(const model::Shape& shape, const BrepOptions& options) {
   return to_brep({Body{"shape", shape, std::nullopt, ""}}, options).at(0).brep;
 }
 
+std::vector<std::string> check_step(const std::filesystem::path& path,
+                                    const std::vector<BrepBody>& bodies, StepReadBack how) {
+  try {
+    QuietMessenger quiet;
+    std::vector<const BrepBody*> expected;
+    for (const BrepBody& b : bodies) expected.push_back(&b);
+    std::vector<std::string> out;
+    for (auto& [i, what] : verify_step(path, expected, how)) out.push_back(std::move(what));
+    return out;
+  } catch (const Standard_Failure& e) {
+    throw Error(ErrorCode::Evaluation, "step", occt_message(e));
+  }
+}
+
 StepReport write_step(const std::filesystem::path& path, const std::vector<Body>& bodies,
                       const StepOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -565,7 +686,10 @@ StepReport write_step(const std::filesystem::path& path, const std::vector<Body>
     std::vector<int> tries(lowered.size(), 0);
     for (;;) {
       write_file(tmp, lowered, bodies, options, top);
-      const std::vector<std::pair<std::size_t, std::string>> bad = verify_step(tmp, lowered);
+      std::vector<const BrepBody*> written;
+      for (const Lowered& l : lowered) written.push_back(&l.info);
+      const std::vector<std::pair<std::size_t, std::string>> bad =
+          verify_step(tmp, written, StepReadBack::Fast);
       if (bad.empty()) break;
       for (const auto& [i, what] : bad) {
         Lowered& l = lowered[i];
