@@ -20,6 +20,7 @@
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
 #include <Poly_Triangulation.hxx>
+#include <Precision.hxx>
 #include <Quantity_Color.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <STEPCAFControl_Writer.hxx>
@@ -121,6 +122,15 @@ bool all_straight(const TopoDS_Shape& s) {
   return true;
 }
 
+// Whether the parameter range of `face` lies within that of its surface.
+bool within_bounds(const TopoDS_Face& face) {
+  double u0, u1, v0, v1, su0, su1, sv0, sv1;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  BRep_Tool::Surface(face)->Bounds(su0, su1, sv0, sv1);
+  const double e = Precision::PConfusion();
+  return u0 >= su0 - e && u1 <= su1 + e && v0 >= sv0 - e && v1 <= sv1 + e;
+}
+
 Box3 to_box3(const Bnd_Box& box) {
   double a[6];
   box.Get(a[0], a[1], a[2], a[3], a[4], a[5]);
@@ -163,19 +173,31 @@ Box3 fine_box(const TopoDS_Shape& s, double size) {
     for (int k = 1; k <= tri->NbNodes(); ++k)
       nodes.Add(tri->Node(k).Transformed(loc.Transformation()));
     box.Add(nodes);
+    // The rough box holds the face once the tolerance it is widened by (its gap) is taken off,
+    // as the optimal box has none, where OCCT bounds it: a torus, or a B-spline face inside its
+    // surface's parameter range (by the poles over it). Elsewhere (an extrusion, a revolution, a
+    // Bezier face) its surface is only sampled, and the triangulation's box, widened by its
+    // deflection, is taken with it.
     Bnd_Box rough;
     BRepBndLib::Add(face, rough, false);
-    costly.emplace_back(face, rough);
+    double r[6];
+    rough.Get(r[0], r[1], r[2], r[3], r[4], r[5]);
+    const double gap = rough.GetGap();
+    Bnd_Box held;
+    held.Update(r[0] + gap, r[1] + gap, r[2] + gap, r[3] - gap, r[4] - gap, r[5] - gap);
+    if (type != GeomAbs_Torus && !(type == GeomAbs_BSplineSurface && within_bounds(face))) {
+      nodes.Enlarge(tri->Deflection() + BRep_Tool::Tolerance(face));
+      double n[6];
+      nodes.Get(n[0], n[1], n[2], n[3], n[4], n[5]);
+      held.Update(n[0], n[1], n[2], n[3], n[4], n[5]);
+    }
+    costly.emplace_back(face, held);
   }
-  // Whether `a` without its gap (the tolerances the rough box is widened by: the optimal box is
-  // not) is inside `b`.
   const auto inside = [](const Bnd_Box& a, const Bnd_Box& b) {
     double a0, a1, a2, a3, a4, a5, b0, b1, b2, b3, b4, b5;
     a.Get(a0, a1, a2, a3, a4, a5);
     b.Get(b0, b1, b2, b3, b4, b5);
-    const double g = a.GetGap();
-    return a0 + g >= b0 && a1 + g >= b1 && a2 + g >= b2 && a3 - g <= b3 && a4 - g <= b4 &&
-           a5 - g <= b5;
+    return a0 >= b0 && a1 >= b1 && a2 >= b2 && a3 <= b3 && a4 <= b4 && a5 <= b5;
   };
   Bnd_Box opt;
   for (const auto& [face, held] : costly)
