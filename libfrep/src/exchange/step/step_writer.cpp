@@ -33,6 +33,8 @@
 #include <TDocStd_Document.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <Transfer_FinderProcess.hxx>
+#include <Transfer_TransientProcess.hxx>
 #include <XCAFApp_Application.hxx>
 #include <XCAFDoc_Area.hxx>
 #include <XCAFDoc_Centroid.hxx>
@@ -416,14 +418,14 @@ std::string label_name(const TDF_Label& l) {
 // the other faces their 2D curves (the writer leaves them out), but planar faces need none (OCCT
 // makes them on the fly), and on a mesh-based body of thousands of faces healing is most of the
 // reading (ShapeFix_Shell orienting faces that are oriented already). The container is global
-// and FreeCAD shares the process: the one before is put back after, another thread's reads are
-// healed as before meanwhile, and two of these are never alive at once.
+// and FreeCAD shares the process: the one in place is asked for everything else (another
+// thread's reads included) and put back after, and two of these are never alive at once.
 class HealCurvedOnly {
  public:
   HealCurvedOnly() : lock_(mutex()) {
     XSAlgo::Init();
     previous_ = XSAlgo::AlgoContainer();
-    XSAlgo::SetAlgoContainer(new Container(std::this_thread::get_id()));
+    XSAlgo::SetAlgoContainer(new Container(previous_, std::this_thread::get_id()));
   }
   ~HealCurvedOnly() { XSAlgo::SetAlgoContainer(previous_); }
   HealCurvedOnly(const HealCurvedOnly&) = delete;
@@ -432,18 +434,36 @@ class HealCurvedOnly {
  private:
   class Container : public XSAlgo_AlgoContainer {
    public:
-    explicit Container(std::thread::id reader) : reader_(reader) {}
+    Container(const Handle(XSAlgo_AlgoContainer) & inner, std::thread::id reader)
+        : inner_(inner), reader_(reader) {
+      SetToolContainer(inner->ToolContainer());
+    }
+    void PrepareForTransfer() const override { inner_->PrepareForTransfer(); }
     TopoDS_Shape ProcessShape(const TopoDS_Shape& shape, Standard_Real precision,
                               Standard_Real max_tolerance, Standard_CString resource,
                               Standard_CString sequence, Handle(Standard_Transient) & info,
                               const Message_ProgressRange& progress,
                               Standard_Boolean non_manifold) const override {
       if (std::this_thread::get_id() == reader_ && all_planar(shape)) return shape;
-      return XSAlgo_AlgoContainer::ProcessShape(shape, precision, max_tolerance, resource, sequence,
-                                                info, progress, non_manifold);
+      return inner_->ProcessShape(shape, precision, max_tolerance, resource, sequence, info,
+                                  progress, non_manifold);
+    }
+    Standard_Boolean CheckPCurve(const TopoDS_Edge& edge, const TopoDS_Face& face,
+                                 Standard_Real precision, Standard_Boolean seam) const override {
+      return inner_->CheckPCurve(edge, face, precision, seam);
+    }
+    void MergeTransferInfo(const Handle(Transfer_TransientProcess) & process,
+                           const Handle(Standard_Transient) & info,
+                           Standard_Integer start) const override {
+      inner_->MergeTransferInfo(process, info, start);
+    }
+    void MergeTransferInfo(const Handle(Transfer_FinderProcess) & process,
+                           const Handle(Standard_Transient) & info) const override {
+      inner_->MergeTransferInfo(process, info);
     }
 
    private:
+    Handle(XSAlgo_AlgoContainer) inner_;
     std::thread::id reader_;
   };
   static std::mutex& mutex() {
