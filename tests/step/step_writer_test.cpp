@@ -295,6 +295,10 @@ TEST_F(StepFiles, CheckRefusesWhatDoesNotReadBackValid) {
     EXPECT_TRUE(check_step(flipped, rep.bodies, StepReadBack::Healed).empty());
     EXPECT_EQ(check_step(flipped, rep.bodies, StepReadBack::PlanarUnhealed).size(),
               name == "box" ? 1u : 0u);
+    // The reader's healing is back in place for every other read.
+    const auto healed = test::read_step(flipped);
+    ASSERT_EQ(healed.parts.size(), 1u);
+    EXPECT_TRUE(healed.parts[0].valid);
 
     // Written as a solid of another volume.
     std::vector<BrepBody> other = rep.bodies;
