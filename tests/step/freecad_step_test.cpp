@@ -4,6 +4,7 @@
 // a one-body file's product name.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -27,7 +28,8 @@ TEST(WriteStep, FreecadReadsTheAssembly) {
   FREP_REQUIRE_PROGRAMS("freecadcmd");
   const char* src = std::getenv("FREP_SOURCE_DIR");
   ASSERT_NE(src, nullptr);
-  const fs::path home = fs::temp_directory_path() / "frep_step_freecad";
+  const fs::path home =
+      fs::temp_directory_path() / ("frep_step_freecad_" + std::to_string(::getpid()));
   fs::remove_all(home);
   fs::create_directories(home);
   const fs::path step = home / "parts.step", result = home / "result.json";

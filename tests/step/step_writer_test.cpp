@@ -5,6 +5,7 @@
 #include "frep/exchange/step_reader.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -31,8 +32,9 @@ constexpr double kPi = 3.14159265358979323846;
 class StepFiles : public ::testing::Test {
  protected:
   void SetUp() override {
+    // The process id too: runs from two build trees at once must not share a folder.
     dir_ = fs::temp_directory_path() /
-           ("frep_step_" +
+           ("frep_step_" + std::to_string(::getpid()) + "_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
