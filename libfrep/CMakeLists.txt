@@ -130,6 +130,7 @@ frep_target_defaults(frep_exchange)
 # OCCT. OCCT stays inside src/exchange/step/ (public headers: exchange/step_writer.hpp, brep.hpp).
 if(FREP_BUILD_STEP)
   add_library(frep_step
+    src/exchange/step/brep_ops.cpp
     src/exchange/step/exact_support.cpp
     src/exchange/step/lower_bevel.cpp
     src/exchange/step/lower_exact.cpp

@@ -25,6 +25,7 @@
 #include <gp_Pln.hxx>
 #include <optional>
 
+#include "brep_ops.hpp"
 #include "frep/error.hpp"
 #include "frep/model/gear_bevel.hpp"
 #include "occt.hpp"
@@ -33,16 +34,11 @@
 namespace frep::exchange::step {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kFlankSamples = 48;
 // The heel curves' B-splines (3D, fitted to exact points): the ruled faces take their poles.
 // A tenth of the 1e-3 mm the outline is held to: at 1e-5 a fillet took 23 poles of degree 7,
 // and the pair's faces cost a fifth more to write, read back and integrate.
 constexpr double kCurveTolerance = 1e-4;  // mm
-
-[[noreturn]] void failed(const std::string& what) {
-  throw Error(ErrorCode::Evaluation, "step", "step: OpenCASCADE " + what + " failed");
-}
 
 // A direction from the apex: γ from the axis (pointing from the apex towards the back), θ the
 // azimuth.
@@ -147,7 +143,7 @@ class Bevel {
     auto on_back = [&](TopoDS_Edge e, const Handle(Geom_Curve) & c, double first, double last) {
       double tol = kCurveTolerance;
       const Handle(Geom2d_Curve) p = GeomProjLib::Curve2d(c, first, last, back, tol);
-      if (p.IsNull()) failed("curve of a bevel gear's heel on its back cone");
+      if (p.IsNull()) occt_failed("curve of a bevel gear's heel on its back cone");
       builder.UpdateEdge(e, p, back, TopLoc_Location(), std::max(tol, 1e-7));
       return e;
     };
@@ -156,7 +152,7 @@ class Bevel {
       for (std::size_t i = 0; i < pts.size(); ++i)
         arr.SetValue(int(i) + 1, heel_point(pts[reverse ? pts.size() - 1 - i : i], sign));
       GeomAPI_PointsToBSpline fit(arr, 3, 8, GeomAbs_C2, kCurveTolerance);
-      if (!fit.IsDone()) failed("B-spline fit of a bevel gear flank");
+      if (!fit.IsDone()) occt_failed("B-spline fit of a bevel gear flank");
       const Handle(Geom_BSplineCurve) c = fit.Curve();
       const TopoDS_Edge e = BRepBuilderAPI_MakeEdge(c, arr.Value(1), arr.Value(arr.Upper()));
       return on_back(e, c, c->FirstParameter(), c->LastParameter());
@@ -183,9 +179,9 @@ class Bevel {
         arc_edge(h.root_polar, kPi + h.foot_azimuth, kPi - h.foot_azimuth)};
     BRepBuilderAPI_MakeWire wire;
     for (const TopoDS_Edge& e : heel) wire.Add(e);
-    if (!wire.IsDone()) failed("wire of a bevel gear's heel");
+    if (!wire.IsDone()) occt_failed("wire of a bevel gear's heel");
     BRepBuilderAPI_MakeFace heel_face(back, wire.Wire(), true);
-    if (!heel_face.IsDone()) failed("heel face of a bevel gear");
+    if (!heel_face.IsDone()) occt_failed("heel face of a bevel gear");
 
     gp_Trsf to_toe;
     to_toe.SetScale(gp_Pnt(0, 0, apex), k);
@@ -221,9 +217,9 @@ class Bevel {
       disc_wire.Add(BRepBuilderAPI_MakeEdge(root, j * pitch + h.foot_azimuth,
                                             (j + 1) * pitch - h.foot_azimuth));
     }
-    if (!disc_wire.IsDone()) failed("wire of a bevel gear's back");
+    if (!disc_wire.IsDone()) occt_failed("wire of a bevel gear's back");
     BRepBuilderAPI_MakeFace disc(gp_Pln(gp::XOY()), disc_wire.Wire(), true);
-    if (!disc.IsDone()) failed("back face of a bevel gear");
+    if (!disc.IsDone()) occt_failed("back face of a bevel gear");
     // The bore: a hole in both discs and the cylinder between them.
     const double toe_z = apex * (1 - k);
     auto bored = [&](const TopoDS_Face& f, double z) -> TopoDS_Face {
@@ -233,20 +229,20 @@ class Bevel {
       hole.Reverse();
       BRepBuilderAPI_MakeFace with_hole(f);
       with_hole.Add(hole);
-      if (!with_hole.IsDone()) failed("bore of a bevel gear");
+      if (!with_hole.IsDone()) occt_failed("bore of a bevel gear");
       return with_hole.Face();
     };
     faces.push_back(bored(disc.Face(), 0));
     const TopoDS_Shape toe_disc = scaled(disc.Face());
     faces.push_back(bored(TopoDS::Face(toe_disc), toe_z));
     if (bore > 0) {
-      if (!(bore < k * heel_root * (1 - 1e-9))) failed("bore of a bevel gear");
+      if (!(bore < k * heel_root * (1 - 1e-9))) occt_failed("bore of a bevel gear");
       faces.push_back(BRepPrimAPI_MakeCylinder(bore, toe_z).Face());
     }
     // A plain bevel is not checked here: there is no other construction to try, and the writer
     // checks it. A bored one is: a failure falls back to the boolean cut of the bore.
     TopoDS_Shape sewn = sewn_solid(faces, 1e-5, bore > 0);
-    if (sewn.IsNull()) failed("sewing of a bevel gear");
+    if (sewn.IsNull()) occt_failed("sewing of a bevel gear");
     return sewn;
   }
 

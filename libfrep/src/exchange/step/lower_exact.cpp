@@ -1,52 +1,36 @@
 // SPDX-License-Identifier: MIT
 // Exact lowering of the model to an OCCT BRep: primitives (BRepPrimAPI), quadrics as maps of
 // unit solids, affine maps (gp_Trsf / gp_GTrsf), sharp booleans (BRepAlgoAPI), arrays, and
-// helical sweeps (a pipe shell along a helix with a fixed binormal).
+// helical sweeps (a pipe shell along a helix with a fixed binormal), node by node; the general
+// OCCT operations it is made of are in brep_ops.cpp.
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
-#include <BRepBndLib.hxx>
-#include <BRepBuilderAPI_GTransform.hxx>
-#include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
-#include <BRepBuilderAPI_MakeSolid.hxx>
-#include <BRepBuilderAPI_MakeWire.hxx>
-#include <BRepBuilderAPI_Sewing.hxx>
-#include <BRepBuilderAPI_Transform.hxx>
-#include <BRepCheck_Analyzer.hxx>
 #include <BRepFilletAPI_MakeFillet.hxx>
-#include <BRepGProp.hxx>
 #include <BRepLProp_SLProps.hxx>
-#include <BRepLib.hxx>
-#include <BRepOffsetAPI_MakePipeShell.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCone.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepPrimAPI_MakeTorus.hxx>
 #include <BRepTools.hxx>
-#include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
-#include <Bnd_Box.hxx>
-#include <GProp_GProps.hxx>
-#include <Geom2d_Line.hxx>
-#include <Geom_CylindricalSurface.hxx>
+#include <Geom2d_Curve.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
 #include <TopTools_MapOfShape.hxx>
 #include <TopoDS.hxx>
-#include <TopoDS_Compound.hxx>
-#include <TopoDS_Shell.hxx>
-#include <TopoDS_Solid.hxx>
 #include <cmath>
 #include <gp_Pln.hxx>
 #include <memory>
 #include <optional>
 #include <set>
 
+#include "brep_ops.hpp"
 #include "frep/error.hpp"
 #include "frep/field/bounds.hpp"
 #include "frep/field/tape.hpp"
@@ -60,171 +44,6 @@ namespace {
 
 using model::NodeKind;
 using model::Shape;
-
-constexpr double kPi = 3.14159265358979323846;
-
-[[noreturn]] void occt_failed(const std::string& what) {
-  throw Error(ErrorCode::Evaluation, "step", "step: OpenCASCADE " + what + " failed");
-}
-
-gp_Pnt pnt(const Vec3& v) {
-  return gp_Pnt(v.x(), v.y(), v.z());
-}
-
-TopoDS_Shape compound(const std::vector<TopoDS_Shape>& parts) {
-  TopoDS_Compound c;
-  BRep_Builder b;
-  b.MakeCompound(c);
-  for (const auto& p : parts) b.Add(c, p);
-  return c;
-}
-
-double volume(const TopoDS_Shape& s) {
-  GProp_GProps props;
-  BRepGProp::VolumeProperties(s, props);
-  return props.Mass();
-}
-
-enum class Bop { Fuse, Common, Cut };
-
-// One boolean of `object` with all `tools` at once (their union for Fuse and Cut).
-TopoDS_Shape boolean(Bop op, const TopoDS_Shape& object, const std::vector<TopoDS_Shape>& tools) {
-  TopTools_ListOfShape args, tls;
-  args.Append(object);
-  for (const auto& t : tools) tls.Append(t);
-  std::unique_ptr<BRepAlgoAPI_BooleanOperation> alg;
-  const char* name = "fuse";
-  switch (op) {
-    case Bop::Fuse:
-      alg = std::make_unique<BRepAlgoAPI_Fuse>();
-      break;
-    case Bop::Common:
-      alg = std::make_unique<BRepAlgoAPI_Common>();
-      name = "common";
-      break;
-    case Bop::Cut:
-      alg = std::make_unique<BRepAlgoAPI_Cut>();
-      name = "cut";
-      break;
-  }
-  alg->SetArguments(args);
-  alg->SetTools(tls);
-  alg->SetRunParallel(false);
-  // The operands are solids this lowering made (primitives, booleans, sewn solids oriented
-  // outward): OCCT's check that none is inside out classifies a point against each, which for
-  // a threaded core of 160 swept faces costs a tenth of a second per boolean. A wrong result
-  // would still be caught: the writer checks every exact body against the model.
-  alg->SetCheckInverted(false);
-  alg->Build();
-  if (!alg->IsDone() || alg->HasErrors()) occt_failed(std::string("boolean ") + name);
-  const TopoDS_Shape plain = alg->Shape();
-  // Faces and edges split only by the operation (two boxes' coplanar sides) are merged back, so
-  // the file has the faces a designer would draw. OCCT 7.6's merge breaks some curved results
-  // (two spheres' lens; a torus groove in a ring), so it is kept only when it checks out; and
-  // it is skipped on swept (free-form) faces, where it can run for minutes (a bolt's thread).
-  for (TopExp_Explorer f(plain, TopAbs_FACE); f.More(); f.Next()) {
-    const GeomAbs_SurfaceType type = BRepAdaptor_Surface(TopoDS::Face(f.Current())).GetType();
-    if (type != GeomAbs_Plane && type != GeomAbs_Cylinder && type != GeomAbs_Cone &&
-        type != GeomAbs_Sphere && type != GeomAbs_Torus)
-      return plain;
-  }
-  try {
-    alg->SimplifyResult();
-    const TopoDS_Shape merged = alg->Shape();
-    if (BRepCheck_Analyzer(merged).IsValid() &&
-        std::abs(volume(merged) - volume(plain)) <= 1e-9 * std::abs(volume(plain)))
-      return merged;
-  } catch (const Standard_Failure&) {
-  }
-  return plain;
-}
-
-TopoDS_Shape transformed(const TopoDS_Shape& s, const gp_Trsf& t) {
-  BRepBuilderAPI_Transform tr(s, t, false);  // a location: the geometry is shared
-  if (!tr.IsDone()) occt_failed("transform");
-  return tr.Shape();
-}
-
-// The fuse of solids that meet only on shared faces (a sweep's turns, end to end): the glue
-// option skips the general intersection of their faces.
-TopoDS_Shape glued_fuse(const std::vector<TopoDS_Shape>& pieces) {
-  TopTools_ListOfShape args, tools;
-  args.Append(pieces[0]);
-  for (std::size_t i = 1; i < pieces.size(); ++i) tools.Append(pieces[i]);
-  BRepAlgoAPI_Fuse fuse;
-  fuse.SetArguments(args);
-  fuse.SetTools(tools);
-  fuse.SetGlue(BOPAlgo_GlueShift);
-  fuse.SetRunParallel(false);
-  fuse.Build();
-  if (!fuse.IsDone() || fuse.HasErrors()) occt_failed("fuse of a sweep's turns");
-  return fuse.Shape();
-}
-
-// The solid of a sweep's pieces laid end to end, each ending on the planar face the next one
-// starts on: every face but those inner caps, sewn (the pipes' ends agree to 1e-6 mm). Much
-// faster than a glued fuse (0.1 s against 5.6 s for a nut's 11 turns); null when the sewing
-// does not close one valid shell.
-TopoDS_Shape sewn_pieces(const std::vector<TopoDS_Shape>& pieces) {
-  std::vector<TopoDS_Face> faces;
-  for (std::size_t k = 0; k < pieces.size(); ++k) {
-    // The two planar faces of a piece are its caps; the lower one (in the middle of its box) is
-    // where it starts.
-    std::vector<std::pair<double, TopoDS_Face>> caps;
-    for (TopExp_Explorer f(pieces[k], TopAbs_FACE); f.More(); f.Next()) {
-      const TopoDS_Face face = TopoDS::Face(f.Current());
-      if (BRepAdaptor_Surface(face).GetType() == GeomAbs_Plane) {
-        Bnd_Box b;
-        BRepBndLib::Add(face, b);
-        double x0, y0, z0, x1, y1, z1;
-        b.Get(x0, y0, z0, x1, y1, z1);
-        caps.emplace_back(0.5 * (z0 + z1), face);
-      } else {
-        faces.push_back(face);
-      }
-    }
-    if (caps.size() != 2) return {};
-    if (caps[0].first > caps[1].first) std::swap(caps[0], caps[1]);
-    if (k == 0) faces.push_back(caps[0].second);
-    if (k + 1 == pieces.size()) faces.push_back(caps[1].second);
-  }
-  return sewn_solid(faces, 1e-5);
-}
-
-}  // namespace
-
-TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance, bool check) {
-  BRepBuilderAPI_Sewing sew(tolerance);
-  for (const TopoDS_Face& f : faces) sew.Add(f);
-  sew.Perform();
-  const TopoDS_Shape sewn = sew.SewedShape();
-  TopExp_Explorer shells(sewn, TopAbs_SHELL);
-  if (!shells.More()) return {};
-  const TopoDS_Shell shell = TopoDS::Shell(shells.Current());
-  shells.Next();
-  if (shells.More() || !BRep_Tool::IsClosed(shell) || sew.NbFreeEdges() > 0) return {};
-  BRepBuilderAPI_MakeSolid make(shell);
-  if (!make.IsDone()) return {};
-  TopoDS_Solid solid = make.Solid();
-  BRepLib::OrientClosedSolid(solid);
-  if (check && !BRepCheck_Analyzer(solid).IsValid()) return {};
-  return solid;
-}
-
-namespace {
-
-// A construction that avoids a boolean (a throated gear, a bored bevel), or a null shape when it
-// does not apply or fails in OCCT: the caller then makes the boolean, as before it existed.
-TopoDS_Shape without_boolean(TopoDS_Shape (*construct)(const model::Shape&),
-                             const model::Shape& s) {
-  try {
-    return construct(s);
-  } catch (const Error& e) {
-    if (e.code() == ErrorCode::Cancelled) throw;
-  } catch (const Standard_Failure&) {
-  }
-  return {};
-}
 
 TopoDS_Shape half_space(const Vec3& normal, double d, const Box3& world) {
   const double len = normal.norm();
@@ -554,19 +373,10 @@ class Lowerer {
     const int whole = int(std::floor(turns + 1e-9));
     const double part = turns - whole;  // the last turn's fraction, swept on its own
     const auto sweep = [&](const TopoDS_Face& face, double fraction) {
-      Handle(Geom_CylindricalSurface) cyl = new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), radius);
-      Handle(Geom2d_Line) line = new Geom2d_Line(gp_Pnt2d(0, 0), gp_Dir2d(2 * kPi, pitch));
-      TopoDS_Edge helix =
-          BRepBuilderAPI_MakeEdge(line, cyl, 0.0, fraction * std::hypot(2 * kPi, pitch));
-      BRepLib::BuildCurves3d(helix, 1e-7, GeomAbs_C2, 14, 110);
-      const TopoDS_Wire spine = BRepBuilderAPI_MakeWire(helix);
-      BRepOffsetAPI_MakePipeShell pipe(spine);
-      pipe.SetMode(gp_Dir(0, 0, 1));
-      pipe.SetTolerance(1e-6, 1e-6, 1e-4);
-      pipe.Add(BRepTools::OuterWire(face), false, false);
-      pipe.Build();
-      if (!pipe.IsDone() || !pipe.MakeSolid()) occt_failed("helical pipe sweep");
-      return pipe.Shape();
+      const TopoDS_Shape pipe =
+          helical_pipe(BRepTools::OuterWire(face), radius, pitch, fraction, true);
+      if (pipe.IsNull()) occt_failed("helical pipe sweep");
+      return pipe;
     };
     std::vector<TopoDS_Shape> sweeps;
     for (TopExp_Explorer e(section, TopAbs_FACE); e.More(); e.Next()) {
@@ -596,7 +406,7 @@ class Lowerer {
         pieces.push_back(transformed(sweep(face, part), up));
       }
       TopoDS_Shape joined = pieces.size() == 1 ? pieces[0] : sewn_pieces(pieces);
-      if (joined.IsNull()) joined = glued_fuse(pieces);
+      if (joined.IsNull()) joined = glued_fuse(pieces, "fuse of a sweep's turns");
       sweeps.push_back(joined);
     }
     if (sweeps.empty()) {
@@ -738,32 +548,6 @@ class Lowerer {
 };
 
 }  // namespace
-
-TopoDS_Shape apply_affine(const TopoDS_Shape& s, const Mat4& m) {
-  const Mat3 l = m.topLeftCorner<3, 3>();
-  const Vec3 t = m.topRightCorner<3, 1>();
-  const double det = l.determinant();
-  const double k = std::cbrt(det);  // negative for a mirror: a point reflection times a rotation
-  const Mat3 r = l / k;
-  if ((r.transpose() * r - Mat3::Identity()).norm() < 1e-9) {
-    gp_Trsf rot, sc, tr;
-    rot.SetValues(r(0, 0), r(0, 1), r(0, 2), 0, r(1, 0), r(1, 1), r(1, 2), 0, r(2, 0), r(2, 1),
-                  r(2, 2), 0);
-    sc.SetScale(gp_Pnt(0, 0, 0), k);
-    tr.SetTranslation(gp_Vec(t.x(), t.y(), t.z()));
-    const gp_Trsf all = tr * sc * rot;
-    BRepBuilderAPI_Transform op(s, all, true);
-    if (!op.IsDone()) occt_failed("transform");
-    return op.Shape();
-  }
-  gp_GTrsf g;
-  g.SetVectorialPart(
-      gp_Mat(l(0, 0), l(0, 1), l(0, 2), l(1, 0), l(1, 1), l(1, 2), l(2, 0), l(2, 1), l(2, 2)));
-  g.SetTranslationPart(gp_XYZ(t.x(), t.y(), t.z()));
-  BRepBuilderAPI_GTransform op(s, g, true);
-  if (!op.IsDone()) occt_failed("general affine transform");
-  return op.Shape();
-}
 
 TopoDS_Shape lower_exact(const Shape& s, const Box3& world, const Substitutes& substitutes,
                          int sphere_axis, bool one_pipe_sweeps) {

@@ -6,9 +6,6 @@
 // their sections and extruded once; a gear less a torus about its axis (a worm wheel's throat)
 // is one tooth cut by the torus, turned round and sewn.
 #include <BRepAdaptor_Surface.hxx>
-#include <BRepAlgoAPI_Common.hxx>
-#include <BRepAlgoAPI_Cut.hxx>
-#include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
@@ -32,16 +29,15 @@
 #include <TColgp_Array1OfPnt.hxx>
 #include <TColgp_HArray1OfPnt.hxx>
 #include <TopExp_Explorer.hxx>
-#include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
 #include <algorithm>
 #include <cmath>
 #include <gp_Circ.hxx>
 #include <gp_Pln.hxx>
 #include <iterator>
-#include <memory>
 #include <optional>
 
+#include "brep_ops.hpp"
 #include "frep/error.hpp"
 #include "frep/model/gear.hpp"
 #include "occt.hpp"
@@ -52,8 +48,6 @@ namespace {
 using model::ProfileSegment;
 using model::ProfileSegmentKind;
 
-constexpr double kPi = 3.14159265358979323846;
-
 // Flanks and fillets are sampled at kFlankSamples exact points and approximated by a B-spline
 // within kFlankTolerance of them (GeomAPI_PointsToBSpline picks the fewest poles, degree 3 to
 // 5): an involute needs about 5 poles, a fillet's trochoid about 8, where an interpolation of
@@ -61,21 +55,13 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kFlankTolerance = 5e-4;  // mm, half the 1e-3 mm the outline is held to
 constexpr int kFlankSamples = 64;
 
-[[noreturn]] void failed(const std::string& what) {
-  throw Error(ErrorCode::Evaluation, "step", "step: OpenCASCADE " + what + " failed");
-}
-
-gp_Pnt pnt(const Vec2& p) {
-  return gp_Pnt(p.x(), p.y(), 0);
-}
-
 TopoDS_Edge spline_edge(const std::vector<Vec2>& pts) {
   if (pts.size() == 2) return BRepBuilderAPI_MakeEdge(pnt(pts[0]), pnt(pts[1]));
   Handle(TColgp_HArray1OfPnt) arr = new TColgp_HArray1OfPnt(1, int(pts.size()));
   for (std::size_t i = 0; i < pts.size(); ++i) arr->SetValue(int(i) + 1, pnt(pts[i]));
   GeomAPI_Interpolate interp(arr, false, 1e-9);
   interp.Perform();
-  if (!interp.IsDone()) failed("B-spline interpolation of a gear flank");
+  if (!interp.IsDone()) occt_failed("B-spline interpolation of a gear flank");
   return BRepBuilderAPI_MakeEdge(interp.Curve());
 }
 
@@ -93,7 +79,7 @@ TopoDS_Edge approximated_edge(const std::vector<Vec2>& pts) {
 TopoDS_Edge arc_edge(const ProfileSegment& s) {
   const gp_Circ circle(gp_Ax2(gp_Pnt(s.center.x(), s.center.y(), 0), gp_Dir(0, 0, 1)), s.radius);
   GC_MakeArcOfCircle arc(circle, pnt(s.points.front()), pnt(s.points.back()), true);
-  if (!arc.IsDone()) failed("arc of a gear outline");
+  if (!arc.IsDone()) occt_failed("arc of a gear outline");
   return BRepBuilderAPI_MakeEdge(arc.Value());
 }
 
@@ -117,16 +103,16 @@ TopoDS_Face outline_face(const std::vector<ProfileSegment>& segments, bool gear)
   BRepBuilderAPI_MakeWire wire;
   for (const ProfileSegment& s : segments) {
     wire.Add(segment_edge(s, gear));
-    if (!wire.IsDone()) failed("wire of a gear outline");
+    if (!wire.IsDone()) occt_failed("wire of a gear outline");
   }
   BRepBuilderAPI_MakeFace face(wire.Wire(), true);
-  if (!face.IsDone()) failed("face of a gear outline");
+  if (!face.IsDone()) occt_failed("face of a gear outline");
   return face.Face();
 }
 
 TopoDS_Shape prism(const TopoDS_Face& f, double height) {
   BRepPrimAPI_MakePrism p(f, gp_Vec(0, 0, height));
-  if (!p.IsDone()) failed("prism");
+  if (!p.IsDone()) occt_failed("prism");
   return p.Shape();
 }
 
@@ -145,7 +131,7 @@ TopoDS_Shape twisted(const TopoDS_Wire& w, double height, double k, double radiu
   pipe.SetTolerance(1e-6, 1e-6, 1e-4);
   pipe.Add(w, false, false);
   pipe.Build();
-  if (!pipe.IsDone() || (solid && !pipe.MakeSolid())) failed("helical gear sweep");
+  if (!pipe.IsDone() || (solid && !pipe.MakeSolid())) occt_failed("helical gear sweep");
   return pipe.Shape();
 }
 
@@ -207,25 +193,19 @@ std::optional<std::pair<double, double>> z_range(const model::Shape& s) {
   }
 }
 
+// The boolean of the node kind `kind` of sections (and of a tooth with a torus): not simplified
+// (lower_prism_boolean() unifies a section's pieces itself), with OCCT's default check that no
+// operand is inside out (these operands have few faces).
 TopoDS_Shape section_boolean(model::NodeKind kind, const TopoDS_Shape& object,
                              const std::vector<TopoDS_Shape>& tools) {
   using model::NodeKind;
-  TopTools_ListOfShape args, tls;
-  args.Append(object);
-  for (const TopoDS_Shape& t : tools) tls.Append(t);
-  std::unique_ptr<BRepAlgoAPI_BooleanOperation> op;
-  if (kind == NodeKind::Union || kind == NodeKind::RUnion)
-    op = std::make_unique<BRepAlgoAPI_Fuse>();
-  else if (kind == NodeKind::Difference || kind == NodeKind::RDifference)
-    op = std::make_unique<BRepAlgoAPI_Cut>();
-  else
-    op = std::make_unique<BRepAlgoAPI_Common>();
-  op->SetArguments(args);
-  op->SetTools(tls);
-  op->SetRunParallel(false);
-  op->Build();
-  if (!op->IsDone() || op->HasErrors()) failed("boolean of gear sections");
-  return op->Shape();
+  const Bop op = kind == NodeKind::Union || kind == NodeKind::RUnion             ? Bop::Fuse
+                 : kind == NodeKind::Difference || kind == NodeKind::RDifference ? Bop::Cut
+                                                                                 : Bop::Common;
+  const TopoDS_Shape r =
+      try_boolean(op, object, tools, {.simplify = false, .check_inverted = true});
+  if (r.IsNull()) occt_failed("boolean of gear sections");
+  return r;
 }
 
 // The section of a shape z_range() accepts, in the plane z = 0, and its range.
@@ -346,12 +326,6 @@ void add_turned(std::vector<TopoDS_Face>& out, const std::vector<TopoDS_Face>& f
     out.push_back(TopoDS::Face(BRepBuilderAPI_Transform(f, turn, true).Shape()));
 }
 
-TopoDS_Face disc(double r, double z) {
-  const gp_Circ c(gp_Ax2(gp_Pnt(0, 0, z), gp_Dir(0, 0, 1)), r);
-  const TopoDS_Wire w = BRepBuilderAPI_MakeWire(BRepBuilderAPI_MakeEdge(c));
-  return BRepBuilderAPI_MakeFace(gp_Pln(gp_Pnt(0, 0, z), gp_Dir(0, 0, 1)), w, true).Face();
-}
-
 bool is_cap(const TopoDS_Face& f) {
   const BRepAdaptor_Surface surface(f);
   return surface.GetType() == GeomAbs_Plane &&
@@ -414,17 +388,7 @@ TopoDS_Shape lower_gear(const model::Shape& s) {
   const TopoDS_Shape sewn = sewn_solid(faces, 1e-5);
   if (!sewn.IsNull()) return sewn;
   // Failing that, a glued fuse, which skips the general intersection of their swept faces.
-  BRepAlgoAPI_Fuse fuse;
-  TopTools_ListOfShape a, b;
-  a.Append(upper);
-  b.Append(lower);
-  fuse.SetArguments(a);
-  fuse.SetTools(b);
-  fuse.SetGlue(BOPAlgo_GlueShift);
-  fuse.SetRunParallel(false);
-  fuse.Build();
-  if (!fuse.IsDone() || fuse.HasErrors()) failed("fuse of a double helical gear");
-  return fuse.Shape();
+  return glued_fuse({upper, lower}, "fuse of a double helical gear");
 }
 
 TopoDS_Shape lower_throated_gear(const model::Shape& s) {
@@ -455,9 +419,9 @@ TopoDS_Shape lower_throated_gear(const model::Shape& s) {
   const gp_Circ root_circle(gp::XOY(), rf);
   GC_MakeArcOfCircle under(root_circle, pnt(segments[0].points.front()),
                            pnt(segments[4].points.back()), true);
-  if (!under.IsDone()) failed("arc under a gear tooth");
+  if (!under.IsDone()) occt_failed("arc under a gear tooth");
   wire.Add(BRepBuilderAPI_MakeEdge(under.Value()));
-  if (!wire.IsDone()) failed("wire of a gear tooth");
+  if (!wire.IsDone()) occt_failed("wire of a gear tooth");
   const TopoDS_Face tooth_face = BRepBuilderAPI_MakeFace(wire.Wire(), true).Face();
   const TopoDS_Shape tooth = k == 0 ? prism(tooth_face, t) : twisted(tooth_face, t, k, radius);
   std::vector<TopoDS_Face> period_faces;
@@ -467,7 +431,7 @@ TopoDS_Shape lower_throated_gear(const model::Shape& s) {
         k == 0 ? BRepPrimAPI_MakePrism(root_edge, gp_Vec(0, 0, t)).Shape()
                : twisted(BRepBuilderAPI_MakeWire(root_edge).Wire(), t, k, radius, false);
     TopExp_Explorer root_faces(root_sweep, TopAbs_FACE);
-    if (!root_faces.More()) failed("sweep of a gear's root");
+    if (!root_faces.More()) occt_failed("sweep of a gear's root");
     period_faces.push_back(TopoDS::Face(root_faces.Current()));
   }
 

@@ -5,51 +5,38 @@
 // pure OCCT geometry of one kind of solid, as lower_gear.cpp and lower_bevel.cpp are.
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepAdaptor_Surface.hxx>
-#include <BRepAlgoAPI_Common.hxx>
-#include <BRepAlgoAPI_Cut.hxx>
-#include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
-#include <BRepBuilderAPI_MakeSolid.hxx>
 #include <BRepBuilderAPI_MakeVertex.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
-#include <BRepBuilderAPI_Sewing.hxx>
-#include <BRepCheck_Analyzer.hxx>
 #include <BRepClass3d_SolidClassifier.hxx>
-#include <BRepGProp.hxx>
 #include <BRepLib.hxx>
-#include <BRepOffsetAPI_MakePipeShell.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepTools.hxx>
 #include <BRepTools_WireExplorer.hxx>
-#include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
-#include <GProp_GProps.hxx>
 #include <Geom2d_Line.hxx>
 #include <Geom_CylindricalSurface.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
-#include <TopoDS_Compound.hxx>
-#include <TopoDS_Shell.hxx>
-#include <TopoDS_Solid.hxx>
 #include <algorithm>
 #include <cmath>
-#include <gp_Circ.hxx>
-#include <memory>
 #include <optional>
 #include <vector>
 
+#include "brep_ops.hpp"
 #include "occt.hpp"
 
 namespace frep::exchange::step {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
 
-namespace {
+// The booleans with the thread's end pieces are left as OCCT makes them: their swept faces would
+// skip the merge anyway, and without_end() finds where a piece meets the middle turns by its
+// faces there (a cap, two bands, a disc).
+constexpr BooleanOptions kPlain{.simplify = false};
 
 // One turn of a thread on a core, in the sweep's frame: the sweep of the cap's open outline (up
 // the cylinder from zs, around the outside, up to zs + pitch) and what the ends are made from.
@@ -103,18 +90,9 @@ std::optional<Turn> sweep_turn(const TopoDS_Face& cap, double rc, double pitch,
   outline.Add(BRepBuilderAPI_MakeEdge(v1, w1).Edge());
   if (!outline.IsDone()) return std::nullopt;
 
-  Handle(Geom_CylindricalSurface) spine_cyl =
-      new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), spine_radius);
-  Handle(Geom2d_Line) line = new Geom2d_Line(gp_Pnt2d(0, 0), gp_Dir2d(2 * kPi, pitch));
-  TopoDS_Edge helix = BRepBuilderAPI_MakeEdge(line, spine_cyl, 0.0, std::hypot(2 * kPi, pitch));
-  BRepLib::BuildCurves3d(helix, 1e-7, GeomAbs_C2, 14, 110);
-  BRepOffsetAPI_MakePipeShell pipe(BRepBuilderAPI_MakeWire(helix).Wire());
-  pipe.SetMode(gp_Dir(0, 0, 1));
-  pipe.SetTolerance(1e-6, 1e-6, 1e-4);
-  pipe.Add(outline.Wire(), false, false);
-  pipe.Build();
-  if (!pipe.IsDone()) return std::nullopt;
-  return Turn{pipe.Shape(), cap, rc, pitch, zs, z_lo, z_hi};
+  const TopoDS_Shape sweep = helical_pipe(outline.Wire(), spine_radius, pitch, 1.0, false);
+  if (sweep.IsNull()) return std::nullopt;
+  return Turn{sweep, cap, rc, pitch, zs, z_lo, z_hi};
 }
 
 TopoDS_Shape lifted(const TopoDS_Shape& s, double dz) {
@@ -147,13 +125,6 @@ TopoDS_Face band(const Turn& t, const std::vector<gp_Pnt2d>& uv) {
   return f.IsDone() ? f.Face() : TopoDS_Face();
 }
 
-TopoDS_Face disc(const Turn& t, double z) {
-  const gp_Circ circle(gp_Ax2(gp_Pnt(0, 0, z), gp_Dir(0, 0, 1)), t.rc);
-  BRepBuilderAPI_MakeWire w(BRepBuilderAPI_MakeEdge(circle, 0, kPi).Edge(),
-                            BRepBuilderAPI_MakeEdge(circle, kPi, 2 * kPi).Edge());
-  return BRepBuilderAPI_MakeFace(w.Wire(), true).Face();
-}
-
 // What closes the thread below turn k (the solid's end at z = za): the cap where turn k starts,
 // the cylinder below the turn's start, in halves (no seam edge; the edges at angle 0 split
 // where the turn's end section meets them), and the disc at za. False when a face fails.
@@ -164,7 +135,8 @@ bool add_low_end(const Turn& t, int k, double za, std::vector<TopoDS_Face>& face
   const TopoDS_Face b =
       band(t, {{kPi, za}, {tw, za}, {tw, zs}, {tw, lo}, {tw, hi}, {tw, zs + p}, {kPi, zs + hp}});
   if (a.IsNull() || b.IsNull()) return false;
-  faces.insert(faces.end(), {TopoDS::Face(lifted(t.cap, k * p)), a, b, disc(t, za)});
+  faces.insert(faces.end(),
+               {TopoDS::Face(lifted(t.cap, k * p)), a, b, disc(t.rc, za, DiscEdges::Halves)});
   return true;
 }
 
@@ -177,7 +149,8 @@ bool add_high_end(const Turn& t, int k, double zb, std::vector<TopoDS_Face>& fac
       band(t, {{0, zt}, {kPi, zt + hp}, {kPi, zb}, {0, zb}, {0, zt + p}, {0, hi}, {0, lo}});
   const TopoDS_Face b = band(t, {{kPi, zt + hp}, {tw, zt + p}, {tw, zb}, {kPi, zb}});
   if (a.IsNull() || b.IsNull()) return false;
-  faces.insert(faces.end(), {TopoDS::Face(lifted(t.cap, k * p)), a, b, disc(t, zb)});
+  faces.insert(faces.end(),
+               {TopoDS::Face(lifted(t.cap, k * p)), a, b, disc(t.rc, zb, DiscEdges::Halves)});
   return true;
 }
 
@@ -193,104 +166,12 @@ double z_min(const Bnd_Box& b) {
   return z0;
 }
 
-// Whether the closed `shell` bounds its solid as it is oriented, told by its lowest face when
-// that is a plane normal to z (a thread's end disc, a screw head's top): its normal must point
-// down. Nothing when there is no such face (the caller then lets OCCT classify).
-std::optional<bool> outward_by_lowest_plane(const TopoDS_Shell& shell) {
-  Bnd_Box box;
-  BRepBndLib::Add(shell, box, false);
-  if (box.IsVoid()) return std::nullopt;
-  const double z0 = z_min(box) + box.GetGap();  // the box is widened by the tolerances
-  const double near = 1e-6 * std::sqrt(box.SquareExtent()) + 1e-6;
-  for (TopExp_Explorer f(shell, TopAbs_FACE); f.More(); f.Next()) {
-    const TopoDS_Face face = TopoDS::Face(f.Current());
-    const BRepAdaptor_Surface surface(face, false);
-    if (surface.GetType() != GeomAbs_Plane) continue;
-    const gp_Pln plane = surface.Plane();
-    gp_Dir normal = plane.Axis().Direction();
-    if (std::abs(std::abs(normal.Z()) - 1) > 1e-9) continue;
-    if (std::abs(plane.Location().Z() - z0) > near) continue;
-    if (!plane.Position().Direct()) normal.Reverse();  // the normal of the surface's (u, v)
-    if (face.Orientation() == TopAbs_REVERSED) normal.Reverse();
-    return normal.Z() < 0;
-  }
-  return std::nullopt;
-}
-
-// sewn_solid() for the thread's pieces: the solid is oriented by its lowest face where that is
-// a plane normal to z, instead of by OCCT's classification of a point, which builds a
-// polyhedron of every swept face (0.08 s of a bolt's 168 faces).
-TopoDS_Shape sewn_thread(const std::vector<TopoDS_Face>& faces, double tolerance) {
-  BRepBuilderAPI_Sewing sew(tolerance);
-  for (const TopoDS_Face& f : faces) sew.Add(f);
-  sew.Perform();
-  TopExp_Explorer shells(sew.SewedShape(), TopAbs_SHELL);
-  if (!shells.More()) return {};
-  TopoDS_Shell shell = TopoDS::Shell(shells.Current());
-  shells.Next();
-  if (shells.More() || !BRep_Tool::IsClosed(shell) || sew.NbFreeEdges() > 0) return {};
-  const std::optional<bool> outward = outward_by_lowest_plane(shell);
-  if (outward && !*outward) shell.Reverse();
-  BRepBuilderAPI_MakeSolid make(shell);
-  if (!make.IsDone()) return {};
-  TopoDS_Solid solid = make.Solid();
-  if (!outward) BRepLib::OrientClosedSolid(solid);
-  if (!BRepCheck_Analyzer(solid).IsValid()) return {};
-  return solid;
-}
-
 // The solid of turns k0 .. k1 - 1 on the core from za to zb, in the sweep's frame.
 TopoDS_Shape turns_solid(const Turn& t, int k0, int k1, double za, double zb) {
   std::vector<TopoDS_Face> faces;
   add_turns(t, k0, k1, faces);
   if (!add_low_end(t, k0, za, faces) || !add_high_end(t, k1, zb, faces)) return {};
-  return sewn_thread(faces, 1e-5);
-}
-
-enum class Op { Fuse, Common, Cut };
-
-// OCCT's boolean of `object` with `tools` (their union for a fuse and a cut), or null when it
-// fails.
-TopoDS_Shape plain_boolean(Op kind, const TopoDS_Shape& object,
-                           const std::vector<TopoDS_Shape>& tools) {
-  TopTools_ListOfShape args, tls;
-  args.Append(object);
-  for (const TopoDS_Shape& s : tools) tls.Append(s);
-  std::unique_ptr<BRepAlgoAPI_BooleanOperation> op;
-  if (kind == Op::Fuse)
-    op = std::make_unique<BRepAlgoAPI_Fuse>();
-  else if (kind == Op::Common)
-    op = std::make_unique<BRepAlgoAPI_Common>();
-  else
-    op = std::make_unique<BRepAlgoAPI_Cut>();
-  op->SetArguments(args);
-  op->SetTools(tls);
-  op->SetRunParallel(false);
-  op->SetCheckInverted(false);
-  op->Build();
-  if (!op->IsDone() || op->HasErrors()) return {};
-  return op->Shape();
-}
-
-// The boolean of a piece of the thread with `tools`, valid, or null: OCCT's result of a fuse or
-// a common depends on which operand is the object (an M24 bolt's bottom turns fused to its head
-// are invalid one way and right the other), so both are tried, the tools' first.
-TopoDS_Shape valid_boolean(Op kind, const TopoDS_Shape& piece,
-                           const std::vector<TopoDS_Shape>& tools) {
-  std::vector<TopoDS_Shape> others(tools.begin() + 1, tools.end());
-  others.push_back(piece);
-  for (int order = kind == Op::Cut ? 1 : 0; order < 2; ++order) {
-    const TopoDS_Shape r =
-        order == 0 ? plain_boolean(kind, tools[0], others) : plain_boolean(kind, piece, tools);
-    if (!r.IsNull() && BRepCheck_Analyzer(r).IsValid()) return r;
-  }
-  return {};
-}
-
-double volume(const TopoDS_Shape& s) {
-  GProp_GProps props;
-  BRepGProp::VolumeProperties(s, props);
-  return props.Mass();
+  return sewn_solid(faces, 1e-5, true, SewnOrientation::LowestPlane);
 }
 
 double z_max(const Bnd_Box& b) {
@@ -361,7 +242,7 @@ TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double 
     const double r_out = x1 + 0.1 * pitch, wa = za + dz - 1, wb = zb + dz + 1;
     const TopoDS_Shape cyl =
         BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, wa), gp_Dir(0, 0, 1)), r_out, wb - wa).Shape();
-    const TopoDS_Shape within = plain_boolean(Op::Common, common, {cyl});
+    const TopoDS_Shape within = try_boolean(Bop::Common, common, {cyl}, kPlain);
     if (within.IsNull()) return {};
     double low = HUGE_VAL;  // the lowest of the common's boundary inside the cylinder
     for (TopExp_Explorer f(within, TopAbs_FACE); f.More(); f.Next()) {
@@ -383,7 +264,7 @@ TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double 
     k1 = std::min(n, int(std::floor((low - dz - margin - zs) / pitch)) - 1);
     // The fused solids are not intersected: the common must hold them (a screw's head).
     for (const TopoDS_Shape& f : fuse) {
-      const TopoDS_Shape in = plain_boolean(Op::Common, f, {common});
+      const TopoDS_Shape in = try_boolean(Bop::Common, f, {common}, kPlain);
       if (in.IsNull() || std::abs(volume(in) - volume(f)) > 1e-9 * std::abs(volume(f))) return {};
     }
   }
@@ -398,8 +279,8 @@ TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double 
     const TopoDS_Shape piece = turns_solid(*t, 0, m, za, z_end);
     if (piece.IsNull()) return {};
     TopoDS_Shape fused = to_world(piece);
-    if (!fuse.empty()) fused = valid_boolean(Op::Fuse, fused, fuse);
-    if (!fused.IsNull() && !cut.empty()) fused = valid_boolean(Op::Cut, fused, cut);
+    if (!fuse.empty()) fused = valid_boolean(Bop::Fuse, fused, fuse);
+    if (!fused.IsNull() && !cut.empty()) fused = valid_boolean(Bop::Cut, fused, cut);
     if (fused.IsNull()) return {};
     const auto kept = without_end(fused, true, zs + m * pitch + dz);
     if (!kept) return {};
@@ -411,7 +292,7 @@ TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double 
     const double z_start = zs + k1 * pitch - 0.01 * pitch;
     const TopoDS_Shape piece = turns_solid(*t, k1, n, z_start, zb);
     if (piece.IsNull()) return {};
-    const TopoDS_Shape trimmed = valid_boolean(Op::Common, to_world(piece), {common});
+    const TopoDS_Shape trimmed = valid_boolean(Bop::Common, to_world(piece), {common});
     if (trimmed.IsNull()) return {};
     const auto kept = without_end(trimmed, false, zs + (k1 + 1) * pitch + dz);
     if (!kept) return {};
@@ -420,13 +301,10 @@ TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double 
     return {};
   }
   add_turns(*t, m, k1, local);
-  TopoDS_Compound c;
-  BRep_Builder builder;
-  builder.MakeCompound(c);
-  for (const TopoDS_Face& f : local) builder.Add(c, f);
+  const TopoDS_Shape c = compound(std::vector<TopoDS_Shape>(local.begin(), local.end()));
   for (TopExp_Explorer f(to_world(c), TopAbs_FACE); f.More(); f.Next())
     faces.push_back(TopoDS::Face(f.Current()));
-  return sewn_thread(faces, 1e-5);
+  return sewn_solid(faces, 1e-5, true, SewnOrientation::LowestPlane);
 }
 
 }  // namespace frep::exchange::step

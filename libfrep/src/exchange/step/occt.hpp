@@ -83,12 +83,6 @@ TopoDS_Shape thread_on_core_with_ends(const TopoDS_Face& cap, double rc, double 
 /// when the result does not pass BRepCheck_Analyzer.
 TopoDS_Shape mesh_to_solid(const mesh::TriMesh& mesh, bool merge_coplanar);
 
-/// The solid bounded by `faces` (a closed surface whose pieces meet edge to edge within
-/// `tolerance` mm), sewn into one shell; a null shape when they do not close one valid solid.
-/// Without `check` the solid is not run through BRepCheck_Analyzer (for callers with no other
-/// construction to fall back on: the STEP writer checks every body anyway).
-TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance, bool check = true);
-
 /// How far the faces of `brep` stray from the surface of `model` (surface_check.cpp), sampled on
 /// each face at the (u, v) centres of triangles of the faces' triangulations with `deflection`
 /// (mm; made when missing, left on the shape), about 20000 in all shared out by face area and at
@@ -100,9 +94,5 @@ TopoDS_Shape sewn_solid(const std::vector<TopoDS_Face>& faces, double tolerance,
 /// has no triangulation.
 double surface_deviation(const TopoDS_Shape& brep, const model::Shape& model, double deflection,
                          Vec3* worst = nullptr);
-
-/// Applies the affine map `m` (bottom row 0 0 0 1): a similarity through gp_Trsf (faces keep
-/// their type), anything else through gp_GTrsf (faces become B-splines).
-TopoDS_Shape apply_affine(const TopoDS_Shape& s, const Mat4& m);
 
 }  // namespace frep::exchange::step
