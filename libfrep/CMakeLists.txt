@@ -131,6 +131,7 @@ frep_target_defaults(frep_exchange)
 if(FREP_BUILD_STEP)
   add_library(frep_step
     src/exchange/step/brep_ops.cpp
+    src/exchange/step/step_check.cpp
     src/exchange/step/exact_support.cpp
     src/exchange/step/lower_bevel.cpp
     src/exchange/step/lower_exact.cpp

@@ -299,4 +299,31 @@ TopoDS_Shape without_boolean(TopoDS_Shape (*construct)(const model::Shape&),
   return {};
 }
 
+std::size_t count(const TopoDS_Shape& s, TopAbs_ShapeEnum type) {
+  std::size_t n = 0;
+  for (TopExp_Explorer e(s, type); e.More(); e.Next()) ++n;
+  return n;
+}
+
+bool all_planar(const TopoDS_Shape& s) {
+  for (TopExp_Explorer f(s, TopAbs_FACE); f.More(); f.Next())
+    if (BRepAdaptor_Surface(TopoDS::Face(f.Current()), false).GetType() != GeomAbs_Plane)
+      return false;
+  return true;
+}
+
+GProp_GProps properties(const TopoDS_Shape& s, double eps, bool volume) {
+  GProp_GProps props;
+  const bool fixed = all_planar(s);
+  if (volume && fixed)
+    BRepGProp::VolumeProperties(s, props);
+  else if (volume)
+    BRepGProp::VolumeProperties(s, props, eps);
+  else if (fixed)
+    BRepGProp::SurfaceProperties(s, props);
+  else
+    BRepGProp::SurfaceProperties(s, props, eps);
+  return props;
+}
+
 }  // namespace frep::exchange::step

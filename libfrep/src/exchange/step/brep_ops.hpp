@@ -4,9 +4,12 @@
 // src/exchange/step/*.cpp; what is particular to one kind of solid stays in its lower_*.cpp.
 #pragma once
 
+#include <GProp_GProps.hxx>
+#include <TopAbs_ShapeEnum.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 #include <TopoDS_Wire.hxx>
+#include <cstddef>
 #include <gp_Pnt.hxx>
 #include <gp_Trsf.hxx>
 #include <string>
@@ -34,6 +37,17 @@ TopoDS_Shape compound(const std::vector<TopoDS_Shape>& parts);
 
 /// The volume of the solids of `s` (mm³; negative for a solid oriented inward).
 double volume(const TopoDS_Shape& s);
+
+/// The number of sub-shapes of `type` in `s` (each counted as often as it is reached).
+std::size_t count(const TopoDS_Shape& s, TopAbs_ShapeEnum type);
+
+/// Every face of `s` a plane: the fixed Gauss rule then integrates exactly (polygons bounded by
+/// lines), at a fraction of the adaptive rule's cost on a mesh-based body's thousands of faces.
+bool all_planar(const TopoDS_Shape& s);
+
+/// Volume (`volume`) or surface properties of `s`: adaptive within `eps` (the fixed rule is off
+/// by up to 0.4 % on B-spline faces), or the fixed rule where it is exact (all_planar()).
+GProp_GProps properties(const TopoDS_Shape& s, double eps, bool volume);
 
 /// A boolean operation: the union, intersection or difference of an object and its tools.
 enum class Bop { Fuse, Common, Cut };
