@@ -403,21 +403,25 @@ std::vector<Slab> cut_into_slabs(const TriMesh& m, std::vector<bool>& band) {
     if (seam[t[0]] || seam[t[1]] || seam[t[2]]) band[t[0]] = band[t[1]] = band[t[2]] = true;
   std::vector<Slab> slabs(count);
   std::vector<std::uint32_t> local(m.vertices.size());
+  // One slab after the other, so that a vertex gets one number in each slab it is in.
   std::vector<std::uint32_t> stamp(m.vertices.size(), std::uint32_t(-1));
-  for (std::size_t i = 0; i < m.triangles.size(); ++i) {
-    Slab& s = slabs[slab_of[i]];
-    Triangle t;
-    for (int c = 0; c < 3; ++c) {
-      const std::uint32_t v = m.triangles[i][c];
-      if (stamp[v] != slab_of[i]) {
-        stamp[v] = slab_of[i];
-        local[v] = std::uint32_t(s.mesh.vertices.size());
-        s.mesh.vertices.push_back(m.vertices[v]);
-        s.input_index.push_back(v);
+  for (std::uint32_t k = 0; k < count; ++k) {
+    Slab& s = slabs[k];
+    for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+      if (slab_of[i] != k) continue;
+      Triangle t;
+      for (int c = 0; c < 3; ++c) {
+        const std::uint32_t v = m.triangles[i][c];
+        if (stamp[v] != k) {
+          stamp[v] = k;
+          local[v] = std::uint32_t(s.mesh.vertices.size());
+          s.mesh.vertices.push_back(m.vertices[v]);
+          s.input_index.push_back(v);
+        }
+        t[c] = local[v];
       }
-      t[c] = local[v];
+      s.mesh.triangles.push_back(t);
     }
-    s.mesh.triangles.push_back(t);
   }
   return slabs;
 }
